@@ -1,0 +1,57 @@
+cmake_minimum_required(VERSION 3.25)
+project(volren VERSION 0.1.0 DESCRIPTION "GPU-accelerated direct volume renderer" LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)  # the MEX links the static library
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+# CUDA is on by default when a CUDA compiler is found.
+include(CheckLanguage)
+check_language(CUDA)
+if(CMAKE_CUDA_COMPILER)
+  set(_volren_cuda_default OFF)  # the CUDA backend lands in a later commit
+else()
+  set(_volren_cuda_default OFF)
+endif()
+option(VOLREN_CUDA "Build the CUDA backend" ${_volren_cuda_default})
+option(VOLREN_BUILD_TESTS "Build the tests" ON)
+option(VOLREN_BUILD_BENCH "Build the benchmarks" ON)
+option(VOLREN_BUILD_CLI "Build the volren command-line tool" ON)
+option(VOLREN_WERROR "Treat warnings as errors" OFF)
+
+if(VOLREN_CUDA)
+  if(NOT DEFINED CMAKE_CUDA_ARCHITECTURES)
+    # sm_80 and sm_90 machine code plus PTX for newer cards.
+    set(CMAKE_CUDA_ARCHITECTURES 80-real 90-real 90-virtual)
+  endif()
+  enable_language(CUDA)
+  set(CMAKE_CUDA_STANDARD 20)
+  set(CMAKE_CUDA_STANDARD_REQUIRED ON)
+  find_package(CUDAToolkit REQUIRED)
+endif()
+
+find_package(Threads REQUIRED)
+find_package(nlohmann_json 3.10 REQUIRED)
+find_package(PNG REQUIRED)
+
+set(VOLREN_WARNINGS -Wall -Wextra)
+if(VOLREN_WERROR)
+  list(APPEND VOLREN_WARNINGS -Werror)
+endif()
+
+add_subdirectory(src)
+if(VOLREN_BUILD_CLI)
+  add_subdirectory(cli)
+endif()
+if(VOLREN_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(VOLREN_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()

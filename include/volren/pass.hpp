@@ -1,0 +1,50 @@
+// One render pass: the volumes in their roles and the material (SPEC §1, §5).
+#pragma once
+
+#include <optional>
+#include <vector>
+
+#include "volren/math.hpp"
+#include "volren/volume.hpp"
+
+namespace volren {
+
+/// A point light in world coordinates (x, y, z) with an RGB colour.
+struct Light {
+  Vec3 position;
+  Vec3 color{1.0f, 1.0f, 1.0f};
+};
+
+/// Scalar multipliers applied to samples of E, A and Rf [2.3.3].
+struct Factors {
+  float emission = 1.0f;
+  float absorption = 1.0f;
+  float reflection = 1.0f;
+};
+
+/// Parameters (type, default, meaning) are documented once in docs/parameters.md.
+struct Pass {
+  std::optional<Volume> emission;    ///< E; defines the box (SPEC §2). Required.
+  std::optional<Volume> absorption;  ///< A. Required. May be the same Volume as E.
+  Volume reflection = Volume::constant(1.0f);  ///< Rf
+  /// Precomputed gradient: all three or none (none = central differences of E).
+  std::optional<Volume> gradient_x, gradient_y, gradient_z;
+  /// Illumination table L(alpha, beta, gamma) (SPEC §7); none = no reflected light.
+  std::optional<Volume> illumination;
+  std::vector<Light> lights;
+  Factors factors;
+  Vec3 color{1.0f, 1.0f, 1.0f};   ///< material colour C
+  float opacity_threshold = 0.95f;  ///< tau, in (0, 1]
+  Vec3 element_size{1.0f, 1.0f, 1.0f};  ///< voxel spacing (x, y, z), each > 0
+  /// Step along the ray in world units; unset = SPEC §4 default from E's dims.
+  std::optional<float> step;
+  /// NaN/Inf voxels: false = error, true = warning with the count (they are
+  /// then sampled as they are and may spread to pixels).
+  bool allow_nonfinite = false;
+
+  bool has_precomputed_gradient() const {
+    return gradient_x.has_value() && gradient_y.has_value() && gradient_z.has_value();
+  }
+};
+
+}  // namespace volren

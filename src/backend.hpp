@@ -1,0 +1,56 @@
+// The boundary between the Renderer and its backends (CPU, CUDA).
+//
+// The Renderer validates the public description of a scene and reduces it to
+// a PreparedScene; a backend only turns PreparedScenes into images. Backends
+// never see invalid input and never throw for it; they throw volren::Error for
+// their own failures (device memory, runtime errors).
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "core/kernel_params.hpp"
+#include "volren/image.hpp"
+#include "volren/pass.hpp"
+#include "volren/renderer.hpp"
+
+namespace volren::detail {
+
+/// One validated pass. `params.lights` is null here: each backend points it at
+/// its own copy of `lights`.
+struct PreparedPass {
+  const Pass* pass = nullptr;  ///< the caller's pass, alive for the duration of render()
+  core::PassParams params{};
+  std::vector<Light> lights;
+};
+
+struct PreparedScene {
+  std::vector<PreparedPass> passes;
+  core::CameraParams camera{};
+  int width = 0;
+  int height = 0;
+};
+
+class BackendImpl {
+ public:
+  virtual ~BackendImpl() = default;
+  virtual Backend kind() const = 0;
+  virtual std::string device_name() const = 0;
+  virtual int max_image_dimension() const = 0;
+  /// Render and sum all passes into `out` (already sized width x height).
+  virtual void render(const PreparedScene& scene, Image& out) = 0;
+  virtual MemoryReport memory_report() const { return {}; }
+  virtual void release() {}
+};
+
+std::unique_ptr<BackendImpl> make_cpu_backend(int threads);
+
+#if defined(VOLREN_HAVE_CUDA)
+/// Throws Error(unsupported) when `device` is not a usable CUDA device.
+std::unique_ptr<BackendImpl> make_cuda_backend(int device);
+/// Number of usable CUDA devices (0 when the driver or a device is missing).
+int cuda_device_count() noexcept;
+#endif
+
+}  // namespace volren::detail

@@ -1,0 +1,159 @@
+// SPEC §9 image utilities (see include/volren/image_ops.hpp for why alpha is left alone).
+#include "volren/image_ops.hpp"
+
+#include <cmath>
+#include <cstddef>
+#include <limits>
+#include <string>
+
+#include "volren/error.hpp"
+
+namespace volren {
+
+namespace {
+
+struct Range {
+  float min = std::numeric_limits<float>::infinity();
+  float max = -std::numeric_limits<float>::infinity();
+};
+
+// Min and max over R, G, B. Non-finite colours are rejected: one Inf would turn the whole
+// normalized image into zeros or NaN.
+void extend_range(const Image& image, const std::string& argument, Range& range) {
+  std::size_t nonfinite = 0;
+  for (std::size_t i = 0; i < image.rgba.size(); i += 4) {
+    for (std::size_t c = 0; c < 3; ++c) {
+      const float v = image.rgba[i + c];
+      if (!std::isfinite(v)) {
+        ++nonfinite;
+        continue;
+      }
+      if (v < range.min) range.min = v;
+      if (v > range.max) range.max = v;
+    }
+  }
+  if (nonfinite > 0) {
+    throw Error(ErrorCategory::invalid_argument, argument,
+                std::to_string(nonfinite) +
+                    " colour values are NaN or Inf; normalization needs "
+                    "finite values");
+  }
+}
+
+void apply_range(Image& image, const Range& range) {
+  // An empty range (no pixels, or M == m) maps everything to 0 rather than dividing by 0.
+  const bool degenerate = !(range.max > range.min);
+  const double offset = range.min >= 0.0f ? 0.0 : static_cast<double>(range.min);
+  const double scale = degenerate ? 0.0 : 1.0 / (static_cast<double>(range.max) - offset);
+  for (std::size_t i = 0; i < image.rgba.size(); i += 4) {
+    for (std::size_t c = 0; c < 3; ++c) {
+      float& v = image.rgba[i + c];
+      v = degenerate ? 0.0f : static_cast<float>((static_cast<double>(v) - offset) * scale);
+    }
+  }
+}
+
+void check_same_size(const Image& image, const std::string& argument, const Image& first,
+                     const std::string& first_name) {
+  if (image.width != first.width || image.height != first.height) {
+    throw Error(ErrorCategory::invalid_argument, argument,
+                "is " + std::to_string(image.width) + "x" + std::to_string(image.height) + " but " +
+                    first_name + " is " + std::to_string(first.width) + "x" +
+                    std::to_string(first.height));
+  }
+}
+
+}  // namespace
+
+void validate_image(const Image& image, const char* argument) {
+  if (image.width < 1 || image.height < 1) {
+    throw Error(ErrorCategory::invalid_argument, argument,
+                "width and height must be >= 1, got " + std::to_string(image.width) + "x" +
+                    std::to_string(image.height));
+  }
+  const std::size_t expected = static_cast<std::size_t>(image.width) * image.height * 4;
+  if (image.rgba.size() != expected) {
+    throw Error(ErrorCategory::invalid_argument, argument,
+                "holds " + std::to_string(image.rgba.size()) +
+                    " floats; width*height*4 = " + std::to_string(expected));
+  }
+}
+
+Image normalize_image(Image image) {
+  validate_image(image);
+  Range range;
+  extend_range(image, "image", range);
+  apply_range(image, range);
+  return image;
+}
+
+std::vector<Image> normalize_sequence(std::vector<Image> frames) {
+  Range range;
+  for (std::size_t f = 0; f < frames.size(); ++f) {
+    const std::string argument = "frames[" + std::to_string(f) + "]";
+    validate_image(frames[f], argument.c_str());
+    extend_range(frames[f], argument, range);
+  }
+  for (Image& frame : frames) apply_range(frame, range);
+  return frames;
+}
+
+Image complement(Image image) {
+  validate_image(image);
+  for (std::size_t i = 0; i < image.rgba.size(); i += 4) {
+    for (std::size_t c = 0; c < 3; ++c) image.rgba[i + c] = 1.0f - image.rgba[i + c];
+  }
+  return image;
+}
+
+Image apply_gamma(Image image, double gamma) {
+  validate_image(image);
+  if (!std::isfinite(gamma) || gamma <= 0.0) {
+    throw Error(ErrorCategory::invalid_argument, "gamma",
+                "must be finite and > 0, got " + std::to_string(gamma));
+  }
+  std::size_t negative = 0;
+  for (std::size_t i = 0; i < image.rgba.size(); i += 4) {
+    for (std::size_t c = 0; c < 3; ++c) negative += image.rgba[i + c] < 0.0f ? 1 : 0;
+  }
+  if (negative > 0) {
+    throw Error(ErrorCategory::invalid_argument, "image",
+                std::to_string(negative) +
+                    " colour values are < 0; gamma needs values >= 0 "
+                    "(normalize first)");
+  }
+  for (std::size_t i = 0; i < image.rgba.size(); i += 4) {
+    for (std::size_t c = 0; c < 3; ++c) {
+      float& v = image.rgba[i + c];
+      v = static_cast<float>(std::pow(static_cast<double>(v), gamma));
+    }
+  }
+  return image;
+}
+
+Image add_images(const Image& a, const Image& b) {
+  validate_image(a, "a");
+  validate_image(b, "b");
+  check_same_size(b, "b", a, "a");
+  Image sum = a;
+  for (std::size_t k = 0; k < sum.rgba.size(); ++k) sum.rgba[k] += b.rgba[k];
+  return sum;
+}
+
+Image add_images(std::span<const Image> images) {
+  if (images.empty()) {
+    throw Error(ErrorCategory::invalid_argument, "images", "needs at least one image");
+  }
+  for (std::size_t i = 0; i < images.size(); ++i) {
+    const std::string argument = "images[" + std::to_string(i) + "]";
+    validate_image(images[i], argument.c_str());
+    check_same_size(images[i], argument, images[0], "images[0]");
+  }
+  Image sum = images[0];
+  for (std::size_t i = 1; i < images.size(); ++i) {
+    for (std::size_t k = 0; k < sum.rgba.size(); ++k) sum.rgba[k] += images[i].rgba[k];
+  }
+  return sum;
+}
+
+}  // namespace volren

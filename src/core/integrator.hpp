@@ -1,0 +1,128 @@
+// The per-ray integrator (SPEC §4-6), written once for the CPU and the GPU.
+//
+// integrate_ray() is templated on the sampler (software trilinear on the CPU,
+// texture objects in src/cuda/) and on a sample iterator policy (plain, or with
+// empty-space skipping). Iteration -- which samples t_k = t0 + k*Delta exist and
+// which may be skipped -- is kept apart from shading one sample.
+#pragma once
+
+#include "core/kernel_params.hpp"
+#include "core/ray.hpp"
+
+namespace volren::core {
+
+constexpr float kPi = 3.14159265358979323846f;
+constexpr float kInvPi = 0.318309886183790671538f;
+
+/// Angle between a and b in radians; 0 when either is (numerically) zero.
+VOLREN_HD_INLINE float angle_between(Vec3 a, Vec3 b) {
+  const float denom = length(a) * length(b);
+  if (!(denom > 1e-30f)) return 0.0f;
+  float c = dot(a, b) / denom;
+  c = c < -1.0f ? -1.0f : (c > 1.0f ? 1.0f : c);
+  return acosf(c);
+}
+
+/// Gradient of the unscaled emission volume at world point p (SPEC §5).
+template <class Sampler>
+VOLREN_HD_INLINE Vec3 gradient_at(const PassParams& P, const Sampler& S, Vec3 p, Vec3 q) {
+  if (P.precomputed_gradient) return S.sample_gradient(q);
+  const Vec3 b = P.box_half;
+  const Vec3 h = P.grad_offset;
+  const float gx = S.sample_emission(box_from_world({p.x + h.x, p.y, p.z}, b)) -
+                   S.sample_emission(box_from_world({p.x - h.x, p.y, p.z}, b));
+  const float gy = S.sample_emission(box_from_world({p.x, p.y + h.y, p.z}, b)) -
+                   S.sample_emission(box_from_world({p.x, p.y - h.y, p.z}, b));
+  const float gz = S.sample_emission(box_from_world({p.x, p.y, p.z + h.z}, b)) -
+                   S.sample_emission(box_from_world({p.x, p.y, p.z - h.z}, b));
+  return {0.5f * gx, 0.5f * gy, 0.5f * gz};
+}
+
+/// Reflected light sum_l r * I_l * K_l * C at one sample, before the factor r
+/// and the colour C are applied (the caller multiplies).
+template <class Sampler>
+VOLREN_HD_INLINE Vec3 illumination_at(const PassParams& P, const Sampler& S, Vec3 p, Vec3 q,
+                                      Vec3 eye) {
+  const Vec3 g = gradient_at(P, S, p, q);
+  const float glen = length(g);
+  Vec3 sum{0.0f, 0.0f, 0.0f};
+  if (!(glen > 1e-12f)) return sum;  // no defined normal: no reflected light
+  const Vec3 n = g / (-glen);
+  const Vec3 li = eye - p;  // towards the eye
+  const float alpha_l = angle_between(n, li) * kInvPi;
+  const Vec3 li_perp = li - dot(li, n) * n;
+  const float li_perp_len = length(li_perp);
+  const bool li_degenerate = !(li_perp_len > 1e-6f * length(li));
+  for (int l = 0; l < P.light_count; ++l) {
+    const Light light = P.lights[l];
+    const Vec3 lo = light.position - p;  // towards the light
+    const float beta_l = angle_between(n, lo) * kInvPi;
+    const Vec3 lo_perp = lo - dot(lo, n) * n;
+    float gamma_l = 0.0f;
+    if (!li_degenerate && length(lo_perp) > 1e-6f * length(lo)) {
+      gamma_l = angle_between(li_perp, lo_perp) * kInvPi;
+    }
+    const float I = S.sample_illumination({alpha_l, beta_l, gamma_l});
+    sum = sum + I * light.color;
+  }
+  return sum;
+}
+
+/// Colour s of the sample at world point p (SPEC §5) given its scaled emission e.
+template <class Sampler>
+VOLREN_HD_INLINE Vec3 shade_sample(const PassParams& P, const Sampler& S, Vec3 p, Vec3 q, Vec3 eye,
+                                   float e) {
+  Vec3 s = (e * P.step) * P.color;  // c_em = e * Delta * C
+  if (P.illuminate) {
+    const float r = P.f_r * S.sample_reflection(q);
+    if (r != 0.0f) {
+      const Vec3 light = illumination_at(P, S, p, q, eye);
+      s = s + r * hadamard(light, P.color);
+    }
+  }
+  return s;
+}
+
+/// Visits every sample index k of the segment; skips nothing. An iterator's
+/// next(k, ...) returns the first index >= k whose sample may contribute (a
+/// sample it skips must have a == 0), or `count` when none is left. Iterators
+/// may keep per-ray state: integrate_ray() works on its own copy.
+struct AllSamples {
+  VOLREN_HD_INLINE int next(int k, const Ray&, float, float, int) const { return k; }
+};
+
+/// Integrates one pass along `ray` (SPEC §4, §6). Front to back, premultiplied,
+/// early termination once S_a > tau.
+template <class Sampler, class Iterator = AllSamples>
+VOLREN_HD_INLINE Rgba integrate_ray(const PassParams& P, const Sampler& S, const Ray& ray,
+                                    Iterator iter = Iterator{}) {
+  Rgba acc;
+  float t0, t1;
+  if (!clip_to_box(ray, P.box_half, t0, t1)) return acc;
+  const float dt = P.step;
+  // Sample count: t_k = t0 + k*Delta <= t1.
+  const int count = static_cast<int>(floorf((t1 - t0) / dt)) + 1;
+  for (int k = 0; k < count; ++k) {
+    k = iter.next(k, ray, t0, dt, count);
+    if (k >= count) break;
+    const Vec3 p = ray.origin + (t0 + static_cast<float>(k) * dt) * ray.dir;
+    const Vec3 q = box_from_world(p, P.box_half);
+    float e, a;
+    S.sample_emission_absorption(q, e, a);
+    a *= P.f_a;
+    // alpha = 1 - exp(0) = 0 exactly: the sample cannot change S.
+    if (a == 0.0f) continue;
+    e *= P.f_e;
+    const float alpha = 1.0f - expf(-a * dt);
+    const Vec3 s = shade_sample(P, S, p, q, ray.origin, e);
+    const float w = (1.0f - acc.a) * alpha;
+    acc.r += w * s.x;
+    acc.g += w * s.y;
+    acc.b += w * s.z;
+    acc.a += w;
+    if (acc.a > P.tau) break;
+  }
+  return acc;
+}
+
+}  // namespace volren::core

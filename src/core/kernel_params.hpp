@@ -1,0 +1,55 @@
+// Plain-data descriptions of a camera and a pass, as the integrator sees them.
+//
+// Everything here is trivially copyable and free of owning pointers, so the
+// same structs are passed by value to the CPU tile loop and to the CUDA
+// kernel. The host side (src/prepare.cpp) fills them from the public API types.
+#pragma once
+
+#include <type_traits>
+
+#include "volren/config.hpp"
+#include "volren/math.hpp"
+#include "volren/pass.hpp"
+
+namespace volren::core {
+
+/// SPEC §3 camera, reduced to what ray generation needs.
+struct CameraParams {
+  Vec3 x_axis;      ///< x^ (column 0 of R)
+  Vec3 y_axis;      ///< y^
+  Vec3 z_axis;      ///< z^
+  Vec3 eye;         ///< o = c*x^ - d*z^
+  float focal_length;
+  int width;
+  int height;
+};
+
+/// SPEC §2-6 parameters of one pass. Light list lives in memory the backend
+/// owns (host array for the CPU, device buffer for CUDA).
+struct PassParams {
+  Vec3 box_half;       ///< b: the box is [-b, +b] (SPEC §2)
+  Vec3 grad_offset;    ///< h = (1/nx, 1/ny, 1/nz) of E, world units (SPEC §5)
+  Vec3 color;          ///< material colour C
+  float step;          ///< Delta, world units (SPEC §4)
+  float tau;           ///< opacity threshold
+  float f_e;           ///< emission factor
+  float f_a;           ///< absorption factor
+  float f_r;           ///< reflection factor
+  const Light* lights; ///< light_count lights in world coordinates
+  int light_count;
+  bool precomputed_gradient;  ///< sample Gx, Gy, Gz instead of central differences
+  bool illuminate;            ///< an illumination table and at least one light exist
+};
+
+static_assert(std::is_trivially_copyable_v<CameraParams>);
+static_assert(std::is_trivially_copyable_v<PassParams>);
+
+/// Premultiplied RGBA accumulator.
+struct Rgba {
+  float r = 0.0f;
+  float g = 0.0f;
+  float b = 0.0f;
+  float a = 0.0f;
+};
+
+}  // namespace volren::core

@@ -1,0 +1,331 @@
+// Volume handles: storage, identity/version, change records and value statistics.
+#include "volren/volume.hpp"
+
+#include <atomic>
+#include <cmath>
+#include <cstring>
+#include <deque>
+#include <limits>
+#include <mutex>
+#include <string>
+#include <type_traits>
+
+#include "volren/error.hpp"
+
+namespace volren {
+
+std::size_t bytes_per_sample(SampleType type) noexcept {
+  switch (type) {
+    case SampleType::float32: return 4;
+    case SampleType::uint16: return 2;
+    case SampleType::uint8: return 1;
+  }
+  return 4;
+}
+
+const char* to_string(SampleType type) noexcept {
+  switch (type) {
+    case SampleType::float32: return "float32";
+    case SampleType::uint16: return "uint16";
+    case SampleType::uint8: return "uint8";
+  }
+  return "float32";
+}
+
+SampleType parse_sample_type(const std::string& name, const std::string& argument) {
+  if (name == "float32") return SampleType::float32;
+  if (name == "uint16") return SampleType::uint16;
+  if (name == "uint8") return SampleType::uint8;
+  throw Error(ErrorCategory::invalid_argument, argument,
+              "must be one of float32, uint16, uint8, got \"" + name + "\"");
+}
+
+std::size_t Dims::count() const {
+  std::size_t n = x;
+  for (std::size_t d : {y, z}) {
+    if (d != 0 && n > std::numeric_limits<std::size_t>::max() / d) {
+      throw Error(ErrorCategory::invalid_argument, "dims",
+                  "voxel count " + std::to_string(x) + "x" + std::to_string(y) + "x" +
+                      std::to_string(z) + " overflows size_t");
+    }
+    n *= d;
+  }
+  return n;
+}
+
+Box Box::united(const Box& other) const {
+  if (empty()) return other;
+  if (other.empty()) return *this;
+  auto lo = [](std::size_t a, std::size_t b) { return a < b ? a : b; };
+  auto hi = [](std::size_t a, std::size_t b) { return a > b ? a : b; };
+  Box r;
+  r.origin = {lo(origin.x, other.origin.x), lo(origin.y, other.origin.y),
+              lo(origin.z, other.origin.z)};
+  r.extent = {hi(origin.x + extent.x, other.origin.x + other.extent.x) - r.origin.x,
+              hi(origin.y + extent.y, other.origin.y + other.extent.y) - r.origin.y,
+              hi(origin.z + extent.z, other.origin.z + other.extent.z) - r.origin.z};
+  return r;
+}
+
+namespace detail {
+
+namespace {
+std::atomic<std::uint64_t> g_next_id{1};
+constexpr std::size_t kChangeLogLength = 16;
+}  // namespace
+
+struct ChangeRecord {
+  std::uint64_t version;  ///< the version this change produced
+  Box box;                ///< empty = whole volume
+};
+
+struct VolumeState {
+  Dims dims;
+  SampleType type = SampleType::float32;
+  std::size_t count = 0;
+  // Owned storage: exactly one of these is used, matching `type` (moved in, never copied).
+  std::vector<float> owned_f32;
+  std::vector<std::uint16_t> owned_u16;
+  std::vector<std::uint8_t> owned_u8;
+  void* owned = nullptr;            ///< data of the owned vector; null for borrowed views
+  const void* borrowed = nullptr;   ///< non-null for borrowed views
+  std::uint64_t id = g_next_id.fetch_add(1);
+  std::atomic<std::uint64_t> version{1};
+
+  mutable std::mutex mutex;  ///< guards log and cached stats
+  std::deque<ChangeRecord> log;
+  mutable std::uint64_t stats_version = 0;
+  mutable VoxelStats stats;
+
+  const void* data() const { return borrowed ? borrowed : owned; }
+
+  template <class T>
+  std::vector<T>& storage() {
+    if constexpr (std::is_same_v<T, float>) return owned_f32;
+    else if constexpr (std::is_same_v<T, std::uint16_t>) return owned_u16;
+    else return owned_u8;
+  }
+
+  template <class T>
+  void adopt(std::vector<T>&& v) {
+    storage<T>() = std::move(v);
+    owned = storage<T>().data();
+  }
+
+  void record_change(const Box& box) {
+    std::lock_guard lock(mutex);
+    const std::uint64_t v = version.fetch_add(1) + 1;
+    log.push_back({v, box});
+    if (log.size() > kChangeLogLength) log.pop_front();
+  }
+};
+
+}  // namespace detail
+
+namespace {
+
+void validate_dims(const Dims& dims) {
+  if (dims.x == 0 || dims.y == 0 || dims.z == 0) {
+    throw Error(ErrorCategory::invalid_argument, "dims",
+                "each of nx, ny, nz must be >= 1, got " + std::to_string(dims.x) + "x" +
+                    std::to_string(dims.y) + "x" + std::to_string(dims.z));
+  }
+  (void)dims.count();  // throws on overflow
+}
+
+void validate_count(const Dims& dims, std::size_t count) {
+  validate_dims(dims);
+  if (count != dims.count()) {
+    throw Error(ErrorCategory::invalid_argument, "data",
+                "has " + std::to_string(count) + " values; expected nx*ny*nz = " +
+                    std::to_string(dims.count()));
+  }
+}
+
+std::shared_ptr<detail::VolumeState> make_state(Dims dims, SampleType type) {
+  auto s = std::make_shared<detail::VolumeState>();
+  s->dims = dims;
+  s->type = type;
+  s->count = dims.count();
+  return s;
+}
+
+}  // namespace
+
+Volume Volume::zeros(Dims dims, SampleType type) {
+  validate_dims(dims);
+  auto s = make_state(dims, type);
+  switch (type) {
+    case SampleType::float32: s->adopt(std::vector<float>(s->count, 0.0f)); break;
+    case SampleType::uint16: s->adopt(std::vector<std::uint16_t>(s->count, 0)); break;
+    case SampleType::uint8: s->adopt(std::vector<std::uint8_t>(s->count, 0)); break;
+  }
+  return Volume(std::move(s));
+}
+
+template <class T>
+Volume Volume::from_vector(Dims dims, std::vector<T> data) {
+  validate_count(dims, data.size());
+  auto s = make_state(dims, sample_type_of<T>());
+  s->adopt(std::move(data));
+  return Volume(std::move(s));
+}
+
+template <class T>
+Volume Volume::borrow(Dims dims, const T* data, std::size_t count) {
+  validate_count(dims, count);
+  if (data == nullptr) throw Error(ErrorCategory::invalid_argument, "data", "must not be null");
+  auto s = make_state(dims, sample_type_of<T>());
+  s->borrowed = data;
+  return Volume(std::move(s));
+}
+
+Volume Volume::constant(float value) { return from_vector(Dims{1, 1, 1}, std::vector<float>{value}); }
+
+Dims Volume::dims() const { return state_->dims; }
+SampleType Volume::type() const { return state_->type; }
+std::size_t Volume::voxel_count() const { return state_->count; }
+std::size_t Volume::bytes() const { return state_->count * bytes_per_sample(state_->type); }
+bool Volume::is_constant() const { return state_->count == 1; }
+bool Volume::is_borrowed() const { return state_->borrowed != nullptr; }
+std::uint64_t Volume::id() const { return state_->id; }
+std::uint64_t Volume::version() const { return state_->version.load(); }
+const void* Volume::data() const { return state_->data(); }
+
+template <class T>
+std::span<const T> Volume::view() const {
+  if (sample_type_of<T>() != state_->type) {
+    throw Error(ErrorCategory::invalid_argument, "volume",
+                std::string("holds ") + to_string(state_->type) + ", not " +
+                    to_string(sample_type_of<T>()));
+  }
+  return {static_cast<const T*>(state_->data()), state_->count};
+}
+
+template <class T>
+std::span<T> Volume::edit() {
+  if (is_borrowed()) {
+    throw Error(ErrorCategory::invalid_argument, "volume",
+                "is a borrowed view; change the caller's memory and call mark_changed()");
+  }
+  (void)view<T>();  // type check
+  state_->record_change(Box{});
+  return {static_cast<T*>(state_->owned), state_->count};
+}
+
+void Volume::mark_changed() { state_->record_change(Box{}); }
+
+void Volume::mark_changed(const Box& box) {
+  const Dims d = state_->dims;
+  if (box.origin.x + box.extent.x > d.x || box.origin.y + box.extent.y > d.y ||
+      box.origin.z + box.extent.z > d.z) {
+    throw Error(ErrorCategory::invalid_argument, "box", "must lie inside the volume's dims");
+  }
+  if (box.empty()) return;  // nothing changed
+  state_->record_change(box);
+}
+
+std::optional<Box> Volume::changed_since(std::uint64_t version) const {
+  std::lock_guard lock(state_->mutex);
+  const std::uint64_t now = state_->version.load();
+  if (version >= now) return Box{};  // nothing changed: an empty box
+  // The log must cover every version in (version, now].
+  if (state_->log.empty() || state_->log.front().version > version + 1) return std::nullopt;
+  Box united;
+  for (const auto& rec : state_->log) {
+    if (rec.version <= version) continue;
+    if (rec.box.empty()) return std::nullopt;  // a whole-volume change
+    united = united.united(rec.box);
+  }
+  return united;
+}
+
+float Volume::at(std::size_t i, std::size_t j, std::size_t k) const {
+  const Dims d = state_->dims;
+  if (i >= d.x || j >= d.y || k >= d.z) {
+    throw Error(ErrorCategory::invalid_argument, "index", "outside the volume's dims");
+  }
+  const std::size_t idx = i + d.x * (j + d.y * k);
+  const void* p = state_->data();
+  switch (state_->type) {
+    case SampleType::float32: return static_cast<const float*>(p)[idx];
+    case SampleType::uint16: return static_cast<const std::uint16_t*>(p)[idx] / 65535.0f;
+    case SampleType::uint8: return static_cast<const std::uint8_t*>(p)[idx] / 255.0f;
+  }
+  return 0.0f;
+}
+
+namespace {
+
+template <class T>
+void count_voxels(const T* p, const Dims& d, const Box& box, VoxelStats& st) {
+  for (std::size_t k = box.origin.z; k < box.origin.z + box.extent.z; ++k) {
+    for (std::size_t j = box.origin.y; j < box.origin.y + box.extent.y; ++j) {
+      const T* row = p + d.x * (j + d.y * k) + box.origin.x;
+      std::size_t nonfinite = 0, negative = 0;
+      for (std::size_t i = 0; i < box.extent.x; ++i) {
+        if constexpr (std::is_floating_point_v<T>) {
+          const float x = row[i];
+          nonfinite += !std::isfinite(x);
+          negative += x < 0.0f;
+        }
+      }
+      st.nonfinite += nonfinite;
+      st.negative += negative;
+    }
+  }
+}
+
+}  // namespace
+
+VoxelStats Volume::stats() const {
+  std::unique_lock lock(state_->mutex);
+  const std::uint64_t v = state_->version.load();
+  if (state_->stats_version == v) return state_->stats;
+  const Dims d = state_->dims;
+  Box region{{0, 0, 0}, d};
+  VoxelStats st;
+  // A clean volume (no NaN/Inf, no negatives) whose later changes are all
+  // sub-boxes stays clean outside them: rescan only the union of the boxes.
+  if (state_->stats_version != 0 && state_->stats.nonfinite == 0 && state_->stats.negative == 0) {
+    lock.unlock();
+    const std::optional<Box> changed = changed_since(state_->stats_version);
+    lock.lock();
+    if (changed) region = *changed;
+  }
+  if (state_->type == SampleType::float32) {
+    count_voxels(static_cast<const float*>(state_->data()), d, region, st);
+  }  // integer samples are always finite and >= 0
+  state_->stats = st;
+  state_->stats_version = v;
+  return st;
+}
+
+Volume Volume::clone() const {
+  auto s = make_state(state_->dims, state_->type);
+  auto copy = [&]<class T>(const T*) {
+    const T* src = static_cast<const T*>(state_->data());
+    s->adopt(std::vector<T>(src, src + state_->count));
+  };
+  switch (state_->type) {
+    case SampleType::float32: copy(static_cast<const float*>(nullptr)); break;
+    case SampleType::uint16: copy(static_cast<const std::uint16_t*>(nullptr)); break;
+    case SampleType::uint8: copy(static_cast<const std::uint8_t*>(nullptr)); break;
+  }
+  return Volume(std::move(s));
+}
+
+template Volume Volume::from_vector<float>(Dims, std::vector<float>);
+template Volume Volume::from_vector<std::uint16_t>(Dims, std::vector<std::uint16_t>);
+template Volume Volume::from_vector<std::uint8_t>(Dims, std::vector<std::uint8_t>);
+template Volume Volume::borrow<float>(Dims, const float*, std::size_t);
+template Volume Volume::borrow<std::uint16_t>(Dims, const std::uint16_t*, std::size_t);
+template Volume Volume::borrow<std::uint8_t>(Dims, const std::uint8_t*, std::size_t);
+template std::span<const float> Volume::view<float>() const;
+template std::span<const std::uint16_t> Volume::view<std::uint16_t>() const;
+template std::span<const std::uint8_t> Volume::view<std::uint8_t>() const;
+template std::span<float> Volume::edit<float>();
+template std::span<std::uint16_t> Volume::edit<std::uint16_t>();
+template std::span<std::uint8_t> Volume::edit<std::uint8_t>();
+
+}  // namespace volren

@@ -1,0 +1,126 @@
+// The CPU backend: the shared integrator over image tiles on a thread pool.
+#include <algorithm>
+#include <map>
+#include <string>
+
+#include "backend.hpp"
+#include "core/empty_space.hpp"
+#include "core/integrator.hpp"
+#include "core/occupancy.hpp"
+#include "core/sampler.hpp"
+#include "cpu/thread_pool.hpp"
+
+namespace volren::detail {
+namespace {
+
+constexpr int kTile = 16;
+
+core::VolumeView view_of(const Volume& v) {
+  const Dims d = v.dims();
+  return {v.data(), v.type(), static_cast<int>(d.x), static_cast<int>(d.y), static_cast<int>(d.z)};
+}
+
+template <class TE>
+core::SoftwareSamplerT<TE> make_sampler(const Pass& pass) {
+  core::SoftwareSamplerT<TE> s;
+  const core::VolumeView e = view_of(*pass.emission);
+  s.emission = {static_cast<const TE*>(e.data), e.nx, e.ny, e.nz};
+  s.absorption = view_of(*pass.absorption);
+  s.absorption_is_emission = pass.absorption->same_as(*pass.emission);
+  s.reflection = view_of(pass.reflection);
+  if (pass.has_precomputed_gradient()) {
+    s.gradient[0] = view_of(*pass.gradient_x);
+    s.gradient[1] = view_of(*pass.gradient_y);
+    s.gradient[2] = view_of(*pass.gradient_z);
+  }
+  if (pass.illumination) s.illumination = view_of(*pass.illumination);
+  return s;
+}
+
+class CpuBackend final : public BackendImpl {
+ public:
+  explicit CpuBackend(int threads) : pool_(threads) {}
+
+  Backend kind() const override { return Backend::cpu; }
+  std::string device_name() const override {
+    return "CPU (" + std::to_string(pool_.size()) + " threads)";
+  }
+  // Limited only by host memory; 65536 keeps width*height*16 bytes far from overflow.
+  int max_image_dimension() const override { return 65536; }
+
+  void render(const PreparedScene& scene, Image& out) override {
+    std::fill(out.rgba.begin(), out.rgba.end(), 0.0f);
+    std::map<std::uint64_t, core::OccupancyData> used;
+    for (const PreparedPass& pp : scene.passes) {
+      core::PassParams params = pp.params;
+      params.lights = pp.lights.data();
+      const core::OccupancyData& occupancy = occupancy_for(*pp.pass->absorption, used);
+      const core::SkipEmptySpace iterator{occupancy.view(), params.box_half};
+      switch (pp.pass->emission->type()) {
+        case SampleType::float32:
+          render_pass(scene, params, make_sampler<float>(*pp.pass), iterator, out);
+          break;
+        case SampleType::uint16:
+          render_pass(scene, params, make_sampler<std::uint16_t>(*pp.pass), iterator, out);
+          break;
+        case SampleType::uint8:
+          render_pass(scene, params, make_sampler<std::uint8_t>(*pp.pass), iterator, out);
+          break;
+      }
+    }
+    occupancy_ = std::move(used);  // keep the grids this frame used, drop the rest
+  }
+
+ private:
+  /// Adds one pass to `out`, tile by tile.
+  template <class Sampler>
+  void render_pass(const PreparedScene& scene, const core::PassParams& params,
+                   const Sampler& sampler, const core::SkipEmptySpace& iterator, Image& out) {
+    const int tiles_x = (scene.width + kTile - 1) / kTile;
+    const int tiles_y = (scene.height + kTile - 1) / kTile;
+    const core::CameraParams cam = scene.camera;
+    pool_.parallel_for(static_cast<std::size_t>(tiles_x) * tiles_y, [&](std::size_t tile) {
+      const int x0 = static_cast<int>(tile % tiles_x) * kTile;
+      const int y0 = static_cast<int>(tile / tiles_x) * kTile;
+      const int x1 = std::min(x0 + kTile, scene.width);
+      const int y1 = std::min(y0 + kTile, scene.height);
+      for (int y = y0; y < y1; ++y) {
+        for (int x = x0; x < x1; ++x) {
+          const core::Rgba c =
+              core::integrate_ray(params, sampler, core::camera_ray(cam, x, y), iterator);
+          float* px = out.pixel(x, y);
+          px[0] += c.r;
+          px[1] += c.g;
+          px[2] += c.b;
+          px[3] += c.a;
+        }
+      }
+    });
+  }
+
+  /// The occupancy grid of `absorption` at its current version, built at most
+  /// once per version and moved into `used`.
+  const core::OccupancyData& occupancy_for(const Volume& absorption,
+                                           std::map<std::uint64_t, core::OccupancyData>& used) {
+    if (auto it = used.find(absorption.id()); it != used.end()) return it->second;
+    auto cached = occupancy_.find(absorption.id());
+    if (cached != occupancy_.end() && cached->second.volume_version == absorption.version()) {
+      return used.emplace(absorption.id(), std::move(cached->second)).first->second;
+    }
+    auto run = [this](std::size_t n, const std::function<void(std::size_t)>& fn) {
+      pool_.parallel_for(n, fn);
+    };
+    return used.emplace(absorption.id(), core::build_occupancy(absorption, run)).first->second;
+  }
+
+  cpu::ThreadPool pool_;
+  std::map<std::uint64_t, core::OccupancyData> occupancy_;
+};
+
+}  // namespace
+
+std::unique_ptr<BackendImpl> make_cpu_backend(int threads) {
+  return std::make_unique<CpuBackend>(threads);
+}
+
+}  // namespace volren::detail

@@ -1,0 +1,518 @@
+// SPEC §14 scene files: JSON -> volren::Scene, with every error naming its key path.
+//
+// The parser is deliberately strict: unknown keys, duplicate keys, wrong types and missing
+// required keys are errors, because a typo that passes silently renders a plausible but wrong
+// image. Values the renderer would reject anyway (opacity threshold, spacing, step, ...) are
+// checked here too, so the message names the key in the file rather than a C++ field.
+#include "volren/scene.hpp"
+
+#include <cmath>
+#include <cstdint>
+#include <fstream>
+#include <initializer_list>
+#include <limits>
+#include <nlohmann/json.hpp>
+#include <set>
+#include <sstream>
+#include <string>
+#include <tuple>
+#include <utility>
+#include <vector>
+
+#include "volren/error.hpp"
+#include "volren/illumination.hpp"
+#include "volren/io.hpp"
+#include "volren/phantom.hpp"
+
+namespace volren {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+namespace {
+
+[[noreturn]] void fail(const std::string& path, const std::string& rule) {
+  throw Error(ErrorCategory::invalid_argument, path, rule);
+}
+
+std::string member(const std::string& path, std::string_view key) {
+  return path.empty() ? std::string(key) : path + "." + std::string(key);
+}
+
+std::string element(const std::string& path, std::size_t i) {
+  return path + "[" + std::to_string(i) + "]";
+}
+
+std::string got(const json& j) { return std::string("got ") + j.type_name(); }
+
+std::string list(std::initializer_list<std::string_view> names) {
+  std::string out;
+  for (std::string_view n : names) {
+    if (!out.empty()) out += ", ";
+    out += n;
+  }
+  return out;
+}
+
+const json& object_at(const json& j, const std::string& path) {
+  if (!j.is_object()) fail(path, "expected an object, " + got(j));
+  return j;
+}
+
+/// Every key of `obj` must be one of `allowed`.
+void check_keys(const json& obj, const std::string& path,
+                std::initializer_list<std::string_view> allowed, const char* context = nullptr) {
+  for (const auto& item : obj.items()) {
+    bool known = false;
+    for (std::string_view a : allowed) known = known || item.key() == a;
+    if (!known) {
+      std::string rule = "unknown key";
+      if (context != nullptr) rule += std::string(" ") + context;
+      fail(member(path, item.key()), rule + "; expected one of: " + list(allowed));
+    }
+  }
+}
+
+const json* find(const json& obj, std::string_view key) {
+  const auto it = obj.find(key);
+  return it == obj.end() ? nullptr : &*it;
+}
+
+const json& require(const json& obj, const std::string& path, std::string_view key) {
+  const json* j = find(obj, key);
+  if (j == nullptr) fail(member(path, key), "required key is missing");
+  return *j;
+}
+
+double number(const json& j, const std::string& path) {
+  if (!j.is_number()) fail(path, "expected a number, " + got(j));
+  const double v = j.get<double>();
+  if (!std::isfinite(v)) fail(path, "must be finite");
+  return v;
+}
+
+float finite_float(const json& j, const std::string& path) {
+  const double v = number(j, path);
+  if (std::abs(v) > std::numeric_limits<float>::max()) fail(path, "is outside the float range");
+  return static_cast<float>(v);
+}
+
+float positive_float(const json& j, const std::string& path) {
+  const float v = finite_float(j, path);
+  if (!(v > 0.0f)) fail(path, "must be > 0, got " + j.dump());
+  return v;
+}
+
+std::int64_t integer(const json& j, const std::string& path, std::int64_t lo, std::int64_t hi) {
+  if (!j.is_number_integer()) fail(path, "expected an integer, " + got(j));
+  bool in_range;
+  std::int64_t v = 0;
+  if (j.is_number_unsigned()) {
+    const auto u = j.get<std::uint64_t>();
+    in_range = u <= static_cast<std::uint64_t>(hi);
+    v = in_range ? static_cast<std::int64_t>(u) : hi;
+  } else {
+    v = j.get<std::int64_t>();
+    in_range = v >= lo && v <= hi;
+  }
+  if (!in_range || v < lo) {
+    fail(path,
+         "must be in [" + std::to_string(lo) + ", " + std::to_string(hi) + "], got " + j.dump());
+  }
+  return v;
+}
+
+std::string string_at(const json& j, const std::string& path) {
+  if (!j.is_string()) fail(path, "expected a string, " + got(j));
+  return j.get<std::string>();
+}
+
+const json& array_at(const json& j, const std::string& path, std::size_t size = 0) {
+  if (!j.is_array()) fail(path, "expected an array, " + got(j));
+  if (size != 0 && j.size() != size) {
+    fail(path, "expected " + std::to_string(size) + " elements, got " + std::to_string(j.size()));
+  }
+  return j;
+}
+
+Vec3 vec3(const json& j, const std::string& path) {
+  array_at(j, path, 3);
+  return {finite_float(j[0], element(path, 0)), finite_float(j[1], element(path, 1)),
+          finite_float(j[2], element(path, 2))};
+}
+
+Dims dims3(const json& j, const std::string& path) {
+  array_at(j, path, 3);
+  constexpr std::int64_t max_extent = std::int64_t{1} << 31;
+  Dims d{static_cast<std::size_t>(integer(j[0], element(path, 0), 1, max_extent)),
+         static_cast<std::size_t>(integer(j[1], element(path, 1), 1, max_extent)),
+         static_cast<std::size_t>(integer(j[2], element(path, 2), 1, max_extent))};
+  try {
+    (void)d.count();
+  } catch (const Error&) {
+    fail(path, "the product of the dims overflows");
+  }
+  return d;
+}
+
+/// Runs `make`, turning a library error into one that names `path` (keeping its category).
+template <class F>
+auto at_path(const std::string& path, F&& make) {
+  try {
+    return make();
+  } catch (const Error& e) {
+    throw Error(e.category(), path, e.what());
+  }
+}
+
+std::vector<Light> parse_lights(const json& j, const std::string& path) {
+  array_at(j, path);
+  std::vector<Light> lights;
+  for (std::size_t i = 0; i < j.size(); ++i) {
+    const std::string at = element(path, i);
+    const json& l = object_at(j[i], at);
+    check_keys(l, at, {"position", "color"});
+    Light light;
+    light.position = vec3(require(l, at, "position"), member(at, "position"));
+    if (const json* c = find(l, "color")) light.color = vec3(*c, member(at, "color"));
+    lights.push_back(light);
+  }
+  return lights;
+}
+
+Camera parse_camera(const json& j) {
+  const std::string path = "camera";
+  object_at(j, path);
+  check_keys(j, path, {"focal_length", "distance", "x_offset", "rotate"});
+  Camera camera;
+  if (const json* v = find(j, "focal_length")) {
+    camera.focal_length = positive_float(*v, "camera.focal_length");
+  }
+  if (const json* v = find(j, "distance")) camera.distance = finite_float(*v, "camera.distance");
+  if (const json* v = find(j, "x_offset")) camera.x_offset = finite_float(*v, "camera.x_offset");
+  if (const json* v = find(j, "rotate")) {
+    array_at(*v, "camera.rotate");
+    for (std::size_t i = 0; i < v->size(); ++i) {
+      const std::string at = element("camera.rotate", i);
+      const json& r = (*v)[i];
+      if (!r.is_array() || r.size() != 3) {
+        fail(at, "expected [a, b, c] in degrees, got " + r.dump());
+      }
+      camera.rotate(number(r[0], element(at, 0)), number(r[1], element(at, 1)),
+                    number(r[2], element(at, 2)));
+    }
+  }
+  return camera;
+}
+
+/// Phantoms are generated once per (dims, seed), however many volumes pick a channel of one.
+using PhantomKey = std::tuple<std::size_t, std::size_t, std::size_t, std::uint32_t>;
+
+class VolumeBuilder {
+ public:
+  explicit VolumeBuilder(fs::path base_dir) : base_dir_(std::move(base_dir)) {}
+
+  Volume build(const std::string& name, const json& j) {
+    const std::string path = member("volumes", name);
+    object_at(j, path);
+    static constexpr std::string_view kinds[] = {"raw", "constant", "henyey_greenstein", "phantom"};
+    std::string_view kind;
+    int found = 0;
+    for (std::string_view k : kinds) {
+      if (j.contains(k)) {
+        kind = k;
+        ++found;
+      }
+    }
+    if (found != 1) {
+      fail(path, std::string(found == 0 ? "names no volume source" : "names several sources") +
+                     "; expected exactly one of: raw, constant, henyey_greenstein, phantom");
+    }
+    if (kind == "raw") return raw(path, j);
+    if (kind == "constant") {
+      check_keys(j, path, {"constant"}, "for a constant volume");
+      const float v = finite_float(j["constant"], member(path, "constant"));
+      return Volume::constant(v);
+    }
+    if (kind == "henyey_greenstein") return henyey_greenstein_table(path, j);
+    return phantom(path, j);
+  }
+
+ private:
+  Volume raw(const std::string& path, const json& j) {
+    check_keys(j, path, {"raw", "dims", "type", "endian"}, "for a raw volume");
+    const std::string file_path = member(path, "raw");
+    const std::string file = string_at(j["raw"], file_path);
+    if (file.empty()) fail(file_path, "file name is empty");
+    const Dims dims = dims3(require(j, path, "dims"), member(path, "dims"));
+    const std::string type_path = member(path, "type");
+    const SampleType type =
+        parse_sample_type(string_at(require(j, path, "type"), type_path), type_path);
+    Endian endian = Endian::little;
+    if (const json* e = find(j, "endian")) {
+      const std::string endian_path = member(path, "endian");
+      endian = parse_endian(string_at(*e, endian_path), endian_path);
+    }
+    fs::path p(file);
+    if (p.is_relative()) p = base_dir_ / p;
+    return at_path(file_path, [&] { return read_raw(p, dims, type, endian); });
+  }
+
+  Volume henyey_greenstein_table(const std::string& path, const json& j) {
+    check_keys(j, path, {"henyey_greenstein"}, "for a henyey_greenstein volume");
+    const std::string at = member(path, "henyey_greenstein");
+    const json& hg = object_at(j["henyey_greenstein"], at);
+    check_keys(hg, at, {"size", "g", "convention"});
+    // n^3 floats: 1024 is already 4 GiB, so anything larger is a typo.
+    const int n = static_cast<int>(integer(require(hg, at, "size"), member(at, "size"), 2, 1024));
+    float g = 0.8f;
+    if (const json* v = find(hg, "g")) {
+      g = finite_float(*v, member(at, "g"));
+      if (g < -1.0f || g > 1.0f) fail(member(at, "g"), "must be in [-1, 1], got " + v->dump());
+    }
+    bool physical = false;
+    if (const json* v = find(hg, "convention")) {
+      const std::string c = string_at(*v, member(at, "convention"));
+      if (c == "physical") {
+        physical = true;
+      } else if (c != "original") {
+        fail(member(at, "convention"), "must be \"original\" or \"physical\", got \"" + c + "\"");
+      }
+    }
+    return at_path(
+        at, [&] { return physical ? henyey_greenstein_physical(n, g) : henyey_greenstein(n, g); });
+  }
+
+  Volume phantom(const std::string& path, const json& j) {
+    check_keys(j, path, {"phantom"}, "for a phantom volume");
+    const std::string at = member(path, "phantom");
+    const json& ph = object_at(j["phantom"], at);
+    check_keys(ph, at, {"channel", "size", "seed"});
+    const std::string channel_path = member(at, "channel");
+    const std::string channel = string_at(require(ph, at, "channel"), channel_path);
+    if (channel != "anatomy" && channel != "expression") {
+      fail(channel_path, "must be \"anatomy\" or \"expression\", got \"" + channel + "\"");
+    }
+    PhantomOptions options;
+    if (const json* v = find(ph, "size")) options.dims = dims3(*v, member(at, "size"));
+    if (const json* v = find(ph, "seed")) {
+      options.seed = static_cast<std::uint32_t>(
+          integer(*v, member(at, "seed"), 0, std::numeric_limits<std::uint32_t>::max()));
+    }
+    const PhantomKey key{options.dims.x, options.dims.y, options.dims.z, options.seed};
+    auto it = phantoms_.find(key);
+    if (it == phantoms_.end()) {
+      it = phantoms_.emplace(key, at_path(at, [&] { return make_phantom(options); })).first;
+    }
+    return channel == "anatomy" ? it->second.anatomy : it->second.expression;
+  }
+
+  fs::path base_dir_;
+  std::map<PhantomKey, Phantom> phantoms_;
+};
+
+const Volume& volume_ref(const json& j, const std::string& path,
+                         const std::map<std::string, Volume>& volumes) {
+  const std::string name = string_at(j, path);
+  const auto it = volumes.find(name);
+  if (it == volumes.end()) {
+    std::string declared;
+    for (const auto& [n, v] : volumes) declared += (declared.empty() ? "" : ", ") + n;
+    fail(path, "unknown volume \"" + name +
+                   "\" (declared: " + (declared.empty() ? std::string("none") : declared) + ")");
+  }
+  return it->second;
+}
+
+Pass parse_pass(const json& j, const std::string& path,
+                const std::map<std::string, Volume>& volumes,
+                const std::vector<Light>& scene_lights) {
+  object_at(j, path);
+  check_keys(j, path,
+             {"emission", "absorption", "reflection", "illumination", "factors", "color",
+              "opacity_threshold", "element_size", "gradient", "step", "lights"});
+  Pass pass;
+  pass.emission = volume_ref(require(j, path, "emission"), member(path, "emission"), volumes);
+  pass.absorption = volume_ref(require(j, path, "absorption"), member(path, "absorption"), volumes);
+  if (const json* v = find(j, "reflection")) {
+    pass.reflection = volume_ref(*v, member(path, "reflection"), volumes);
+  }
+  if (const json* v = find(j, "illumination")) {
+    pass.illumination = volume_ref(*v, member(path, "illumination"), volumes);
+  }
+  if (const json* v = find(j, "factors")) {
+    const std::string at = member(path, "factors");
+    object_at(*v, at);
+    check_keys(*v, at, {"emission", "absorption", "reflection"});
+    if (const json* f = find(*v, "emission")) {
+      pass.factors.emission = finite_float(*f, member(at, "emission"));
+    }
+    if (const json* f = find(*v, "absorption")) {
+      pass.factors.absorption = finite_float(*f, member(at, "absorption"));
+    }
+    if (const json* f = find(*v, "reflection")) {
+      pass.factors.reflection = finite_float(*f, member(at, "reflection"));
+    }
+  }
+  if (const json* v = find(j, "color")) pass.color = vec3(*v, member(path, "color"));
+  if (const json* v = find(j, "opacity_threshold")) {
+    const std::string at = member(path, "opacity_threshold");
+    const float tau = finite_float(*v, at);
+    if (!(tau > 0.0f && tau <= 1.0f)) fail(at, "must be in (0, 1], got " + v->dump());
+    pass.opacity_threshold = tau;
+  }
+  if (const json* v = find(j, "element_size")) {
+    const std::string at = member(path, "element_size");
+    array_at(*v, at, 3);
+    pass.element_size = {positive_float((*v)[0], element(at, 0)),
+                         positive_float((*v)[1], element(at, 1)),
+                         positive_float((*v)[2], element(at, 2))};
+  }
+  if (const json* v = find(j, "gradient")) {
+    const std::string at = member(path, "gradient");
+    if (v->is_string()) {
+      if (v->get<std::string>() != "on_the_fly") {
+        fail(at, "must be \"on_the_fly\" or {\"x\": id, \"y\": id, \"z\": id}, got " + v->dump());
+      }
+    } else if (v->is_object()) {
+      check_keys(*v, at, {"x", "y", "z"});
+      for (const char* axis : {"x", "y", "z"}) {
+        if (!v->contains(axis)) {
+          fail(member(at, axis),
+               "required key is missing (a precomputed gradient needs all of x, y, z)");
+        }
+      }
+      pass.gradient_x = volume_ref((*v)["x"], member(at, "x"), volumes);
+      pass.gradient_y = volume_ref((*v)["y"], member(at, "y"), volumes);
+      pass.gradient_z = volume_ref((*v)["z"], member(at, "z"), volumes);
+    } else {
+      fail(at, "expected \"on_the_fly\" or an object {x, y, z}, " + got(*v));
+    }
+  }
+  if (const json* v = find(j, "step")) pass.step = positive_float(*v, member(path, "step"));
+  pass.lights = scene_lights;
+  if (const json* v = find(j, "lights")) pass.lights = parse_lights(*v, member(path, "lights"));
+  return pass;
+}
+
+// nlohmann::json keeps the last of duplicate keys silently; this parser callback rejects them,
+// tracking the key path so the error names where the duplicate is.
+class DuplicateKeyCheck {
+ public:
+  bool operator()(int /*depth*/, json::parse_event_t event, json& parsed) {
+    switch (event) {
+      case json::parse_event_t::object_start:
+      case json::parse_event_t::array_start:
+        stack_.emplace_back();
+        stack_.back().is_object = event == json::parse_event_t::object_start;
+        break;
+      case json::parse_event_t::key: {
+        Frame& f = stack_.back();
+        const std::string key = parsed.get<std::string>();
+        if (!f.keys.insert(key).second) fail(member(prefix(), key), "duplicate key");
+        f.key = key;
+        break;
+      }
+      case json::parse_event_t::object_end:
+      case json::parse_event_t::array_end:
+        stack_.pop_back();
+        element_done();
+        break;
+      case json::parse_event_t::value:
+        element_done();
+        break;
+    }
+    return true;
+  }
+
+ private:
+  struct Frame {
+    bool is_object = false;
+    std::string key;
+    std::size_t index = 0;
+    std::set<std::string> keys;
+  };
+
+  // The path of the container being filled (all frames but the innermost contribute).
+  std::string prefix() const {
+    std::string path;
+    for (std::size_t i = 0; i + 1 < stack_.size(); ++i) {
+      path = stack_[i].is_object ? member(path, stack_[i].key) : element(path, stack_[i].index);
+    }
+    return path;
+  }
+
+  void element_done() {
+    if (!stack_.empty() && !stack_.back().is_object) ++stack_.back().index;
+  }
+
+  std::vector<Frame> stack_;
+};
+
+}  // namespace
+
+Scene parse_scene(std::string_view json_text, const fs::path& base_dir) {
+  json root;
+  try {
+    root = json::parse(json_text.begin(), json_text.end(), DuplicateKeyCheck{});
+  } catch (const json::parse_error& e) {
+    // Drop nlohmann's "[json.exception.parse_error.101] " prefix; keep line and column.
+    std::string what = e.what();
+    if (const auto close = what.find("] ");
+        what.rfind("[json.exception", 0) == 0 && close != std::string::npos) {
+      what = what.substr(close + 2);
+    }
+    fail("scene", "invalid JSON: " + what);
+  }
+
+  object_at(root, "scene");
+  check_keys(root, "", {"image", "backend", "camera", "lights", "volumes", "passes"});
+  Scene scene;
+
+  const json& image = object_at(require(root, "", "image"), "image");
+  check_keys(image, "image", {"width", "height"});
+  constexpr std::int64_t max_size = std::numeric_limits<int>::max();
+  scene.width =
+      static_cast<int>(integer(require(image, "image", "width"), "image.width", 1, max_size));
+  scene.height =
+      static_cast<int>(integer(require(image, "image", "height"), "image.height", 1, max_size));
+
+  if (const json* v = find(root, "backend")) {
+    scene.backend = parse_backend(string_at(*v, "backend"), "backend");
+  }
+  if (const json* v = find(root, "camera")) scene.camera = parse_camera(*v);
+
+  std::vector<Light> lights;
+  if (const json* v = find(root, "lights")) lights = parse_lights(*v, "lights");
+
+  const json& volumes = object_at(require(root, "", "volumes"), "volumes");
+  VolumeBuilder builder(base_dir);
+  for (const auto& item : volumes.items()) {
+    if (item.key().empty()) fail("volumes", "a volume name is empty");
+    scene.volumes.emplace(item.key(), builder.build(item.key(), item.value()));
+  }
+
+  const json& passes = array_at(require(root, "", "passes"), "passes");
+  if (passes.empty()) fail("passes", "needs at least one pass");
+  for (std::size_t i = 0; i < passes.size(); ++i) {
+    scene.passes.push_back(parse_pass(passes[i], element("passes", i), scene.volumes, lights));
+  }
+  return scene;
+}
+
+Scene load_scene(const fs::path& path) {
+  std::error_code ec;
+  if (!fs::is_regular_file(path, ec)) {
+    throw Error(ErrorCategory::io, path.string(),
+                fs::exists(path, ec) ? "is not a regular file" : "no such file");
+  }
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw Error(ErrorCategory::io, path.string(), "cannot open for reading");
+  std::ostringstream text;
+  text << in.rdbuf();
+  if (in.bad()) throw Error(ErrorCategory::io, path.string(), "read failed");
+  // An empty base keeps relative names relative to the working directory, like the scene's.
+  return parse_scene(text.str(), path.parent_path());
+}
+
+}  // namespace volren

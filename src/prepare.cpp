@@ -1,0 +1,173 @@
+// Validation (SPEC §12) and reduction of the public scene to integrator parameters.
+#include "prepare.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+#include "volren/error.hpp"
+
+namespace volren::detail {
+
+float default_step(const Dims& n) {
+  const double x = static_cast<double>(n.x), y = static_cast<double>(n.y),
+               z = static_cast<double>(n.z);
+  const double m = std::min({std::sqrt(x * x + y * y), std::sqrt(y * y + z * z),
+                             std::sqrt(x * x + z * z)});
+  return static_cast<float>(1.0 / (2.2 * m));
+}
+
+Vec3 box_half_extent(const Dims& n, Vec3 s) {
+  const double wx = static_cast<double>(s.x) * n.x;
+  return {1.0f, static_cast<float>(s.y * n.y / wx), static_cast<float>(s.z * n.z / wx)};
+}
+
+core::CameraParams make_camera_params(const Camera& camera, int width, int height) {
+  core::CameraParams c{};
+  c.x_axis = camera.rotation.column(0);
+  c.y_axis = camera.rotation.column(1);
+  c.z_axis = camera.rotation.column(2);
+  c.eye = camera.eye();
+  c.focal_length = camera.focal_length;
+  c.width = width;
+  c.height = height;
+  return c;
+}
+
+namespace {
+
+[[noreturn]] void fail(const std::string& argument, const std::string& rule) {
+  throw Error(ErrorCategory::invalid_argument, argument, rule);
+}
+
+std::string str(float v) {
+  std::string s = std::to_string(v);
+  return s;
+}
+
+void require_finite(float v, const std::string& argument) {
+  if (!std::isfinite(v)) fail(argument, "must be finite, got " + str(v));
+}
+
+void require_finite(Vec3 v, const std::string& argument) {
+  if (!std::isfinite(v.x) || !std::isfinite(v.y) || !std::isfinite(v.z)) {
+    fail(argument, "must be finite, got (" + str(v.x) + ", " + str(v.y) + ", " + str(v.z) + ")");
+  }
+}
+
+void check_voxels(const Volume& v, const std::string& argument, bool allow_nonfinite,
+                  const std::function<void(Warning)>& warn) {
+  const VoxelStats st = v.stats();
+  if (st.nonfinite == 0) return;
+  const std::string what = "has " + std::to_string(st.nonfinite) + " NaN/Inf voxels";
+  if (!allow_nonfinite) fail(argument, what + " (set allow_nonfinite to render anyway)");
+  warn({"nonfinite_voxels", argument + ": " + what});
+}
+
+}  // namespace
+
+PreparedScene prepare_scene(std::span<const Pass> passes, const Camera& camera, int width,
+                            int height, int max_image_dimension,
+                            const std::function<void(Warning)>& warn) {
+  if (width < 1 || width > max_image_dimension) {
+    fail("width", "must be in [1, " + std::to_string(max_image_dimension) + "], got " +
+                      std::to_string(width));
+  }
+  if (height < 1 || height > max_image_dimension) {
+    fail("height", "must be in [1, " + std::to_string(max_image_dimension) + "], got " +
+                       std::to_string(height));
+  }
+  camera.validate();
+  if (passes.empty()) fail("passes", "at least one pass is required");
+
+  PreparedScene scene;
+  scene.width = width;
+  scene.height = height;
+  scene.camera = make_camera_params(camera, width, height);
+  scene.passes.reserve(passes.size());
+
+  for (std::size_t i = 0; i < passes.size(); ++i) {
+    const Pass& pass = passes[i];
+    const std::string at = "passes[" + std::to_string(i) + "]";
+    if (!pass.emission) fail(at + ".emission", "an emission volume is required");
+    if (!pass.absorption) fail(at + ".absorption", "an absorption volume is required");
+    const int given = pass.gradient_x.has_value() + pass.gradient_y.has_value() +
+                      pass.gradient_z.has_value();
+    if (given != 0 && given != 3) {
+      fail(at + ".gradient", "give all three gradient volumes (x, y, z) or none, got " +
+                                 std::to_string(given));
+    }
+    if (!(pass.opacity_threshold > 0.0f && pass.opacity_threshold <= 1.0f)) {
+      fail(at + ".opacity_threshold", "must be in (0, 1], got " + str(pass.opacity_threshold));
+    }
+    require_finite(pass.element_size, at + ".element_size");
+    if (!(pass.element_size.x > 0 && pass.element_size.y > 0 && pass.element_size.z > 0)) {
+      fail(at + ".element_size", "each spacing must be > 0");
+    }
+    if (pass.step) {
+      if (!std::isfinite(*pass.step) || !(*pass.step > 0.0f)) {
+        fail(at + ".step", "must be finite and > 0, got " + str(*pass.step));
+      }
+    }
+    require_finite(pass.factors.emission, at + ".factors.emission");
+    require_finite(pass.factors.absorption, at + ".factors.absorption");
+    require_finite(pass.factors.reflection, at + ".factors.reflection");
+    require_finite(pass.color, at + ".color");
+    for (std::size_t l = 0; l < pass.lights.size(); ++l) {
+      const std::string lat = at + ".lights[" + std::to_string(l) + "]";
+      require_finite(pass.lights[l].position, lat + ".position");
+      require_finite(pass.lights[l].color, lat + ".color");
+    }
+
+    check_voxels(*pass.emission, at + ".emission", pass.allow_nonfinite, warn);
+    if (!pass.absorption->same_as(*pass.emission)) {
+      check_voxels(*pass.absorption, at + ".absorption", pass.allow_nonfinite, warn);
+    }
+    check_voxels(pass.reflection, at + ".reflection", pass.allow_nonfinite, warn);
+    if (pass.has_precomputed_gradient()) {
+      check_voxels(*pass.gradient_x, at + ".gradient_x", pass.allow_nonfinite, warn);
+      check_voxels(*pass.gradient_y, at + ".gradient_y", pass.allow_nonfinite, warn);
+      check_voxels(*pass.gradient_z, at + ".gradient_z", pass.allow_nonfinite, warn);
+    }
+    if (pass.illumination) {
+      check_voxels(*pass.illumination, at + ".illumination", pass.allow_nonfinite, warn);
+    }
+    if (pass.absorption->stats().negative > 0) {
+      warn({"negative_absorption", at + ".absorption: has " +
+                                       std::to_string(pass.absorption->stats().negative) +
+                                       " negative voxels (they add light instead of absorbing)"});
+    }
+    if (pass.factors.absorption < 0.0f) {
+      warn({"negative_absorption", at + ".factors.absorption: is negative (" +
+                                       str(pass.factors.absorption) + ")"});
+    }
+    const bool illuminate = pass.illumination.has_value() && !pass.lights.empty();
+    if (!illuminate) {
+      warn({"no_reflected_light",
+            at + ": no illumination table or no lights, so no reflected light is rendered"});
+    }
+
+    PreparedPass pp;
+    pp.pass = &pass;
+    pp.lights = pass.lights;
+    const Dims n = pass.emission->dims();
+    core::PassParams& p = pp.params;
+    p.box_half = box_half_extent(n, pass.element_size);
+    p.grad_offset = {1.0f / static_cast<float>(n.x), 1.0f / static_cast<float>(n.y),
+                     1.0f / static_cast<float>(n.z)};
+    p.color = pass.color;
+    p.step = pass.step ? *pass.step : default_step(n);
+    p.tau = pass.opacity_threshold;
+    p.f_e = pass.factors.emission;
+    p.f_a = pass.factors.absorption;
+    p.f_r = pass.factors.reflection;
+    p.lights = nullptr;
+    p.light_count = static_cast<int>(pass.lights.size());
+    p.precomputed_gradient = pass.has_precomputed_gradient();
+    p.illuminate = illuminate;
+    scene.passes.push_back(std::move(pp));
+  }
+  return scene;
+}
+
+}  // namespace volren::detail

@@ -1,0 +1,33 @@
+# Unit and cross-cutting tests. Every tests/test_*.cpp (plus tests/support/*.cpp)
+# goes into volren_tests, labelled `cpu`; every tests/gpu/test_*.cpp into
+# volren_gpu_tests, labelled `gpu` (those skip when no CUDA device is present).
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+file(GLOB VOLREN_CPU_TEST_SOURCES CONFIGURE_DEPENDS
+  ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/support/*.cpp)
+add_executable(volren_tests ${VOLREN_CPU_TEST_SOURCES})
+target_include_directories(volren_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/src)
+target_compile_options(volren_tests PRIVATE ${VOLREN_WARNINGS})
+target_link_libraries(volren_tests PRIVATE volren::volren GTest::gtest_main)
+target_compile_definitions(volren_tests PRIVATE
+  VOLREN_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  $<$<TARGET_EXISTS:volren_cli>:VOLREN_CLI_PATH="$<TARGET_FILE:volren_cli>">)
+if(TARGET volren_cli)
+  add_dependencies(volren_tests volren_cli)  # the CLI tests run the built tool
+endif()
+gtest_discover_tests(volren_tests PROPERTIES LABELS cpu DISCOVERY_TIMEOUT 60)
+
+file(GLOB VOLREN_GPU_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/gpu/test_*.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/gpu/test_*.cu)
+if(VOLREN_GPU_TEST_SOURCES)
+  file(GLOB VOLREN_TEST_SUPPORT CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/support/*.cpp)
+  add_executable(volren_gpu_tests ${VOLREN_GPU_TEST_SOURCES} ${VOLREN_TEST_SUPPORT})
+  target_include_directories(volren_gpu_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/src)
+  target_link_libraries(volren_gpu_tests PRIVATE volren::volren GTest::gtest_main)
+  if(VOLREN_CUDA)
+    target_link_libraries(volren_gpu_tests PRIVATE CUDA::cudart_static)
+  endif()
+  gtest_discover_tests(volren_gpu_tests PROPERTIES LABELS gpu DISCOVERY_TIMEOUT 60)
+endif()
