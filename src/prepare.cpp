@@ -155,6 +155,8 @@ PreparedScene prepare_scene(std::span<const Pass> passes, const Camera& camera, 
     p.box_half = box_half_extent(n, pass.element_size);
     p.grad_offset = {1.0f / static_cast<float>(n.x), 1.0f / static_cast<float>(n.y),
                      1.0f / static_cast<float>(n.z)};
+    p.grad_dq = {p.grad_offset.x / (2.0f * p.box_half.x), p.grad_offset.y / (2.0f * p.box_half.y),
+                 p.grad_offset.z / (2.0f * p.box_half.z)};
     p.color = pass.color;
     p.step = pass.step ? *pass.step : default_step(n);
     p.tau = pass.opacity_threshold;

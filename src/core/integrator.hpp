@@ -14,28 +14,46 @@ namespace volren::core {
 constexpr float kPi = 3.14159265358979323846f;
 constexpr float kInvPi = 0.318309886183790671538f;
 
+/// acos(c) for c in [-1, 1]. On the host a polynomial (Abramowitz & Stegun
+/// 4.4.46, |error| <= 2e-8 rad, i.e. float rounding) replaces the libm call,
+/// which costs more than a trilinear fetch; the GPU has a fast acosf.
+VOLREN_HD_INLINE float acos_unit(float c) {
+#if defined(__CUDA_ARCH__)
+  return acosf(c);
+#else
+  const float x = c < 0.0f ? -c : c;
+  float poly = -0.0012624911f;
+  poly = poly * x + 0.0066700901f;
+  poly = poly * x - 0.0170881256f;
+  poly = poly * x + 0.0308918810f;
+  poly = poly * x - 0.0501743046f;
+  poly = poly * x + 0.0889789874f;
+  poly = poly * x - 0.2145988016f;
+  poly = poly * x + 1.5707963050f;
+  const float r = sqrtf(1.0f - x) * poly;
+  return c < 0.0f ? kPi - r : r;
+#endif
+}
+
 /// Angle between a and b in radians; 0 when either is (numerically) zero.
 VOLREN_HD_INLINE float angle_between(Vec3 a, Vec3 b) {
-  const float denom = length(a) * length(b);
+  const float denom = sqrtf(dot(a, a) * dot(b, b));  // |a||b| with one square root
   if (!(denom > 1e-30f)) return 0.0f;
   float c = dot(a, b) / denom;
   c = c < -1.0f ? -1.0f : (c > 1.0f ? 1.0f : c);
-  return acosf(c);
+  return acos_unit(c);
 }
 
-/// Gradient of the unscaled emission volume at world point p (SPEC §5).
+/// Gradient of the unscaled emission volume at world point p (SPEC §5):
+/// central differences at p +- h_axis along the world axes. In box
+/// coordinates that is q +- P.grad_dq (h / 2b), so the sampler can share the
+/// work of each pair of fetches (emission_difference).
 template <class Sampler>
-VOLREN_HD_INLINE Vec3 gradient_at(const PassParams& P, const Sampler& S, Vec3 p, Vec3 q) {
+VOLREN_HD_INLINE Vec3 gradient_at(const PassParams& P, const Sampler& S, Vec3 q) {
   if (P.precomputed_gradient) return S.sample_gradient(q);
-  const Vec3 b = P.box_half;
-  const Vec3 h = P.grad_offset;
-  const float gx = S.sample_emission(box_from_world({p.x + h.x, p.y, p.z}, b)) -
-                   S.sample_emission(box_from_world({p.x - h.x, p.y, p.z}, b));
-  const float gy = S.sample_emission(box_from_world({p.x, p.y + h.y, p.z}, b)) -
-                   S.sample_emission(box_from_world({p.x, p.y - h.y, p.z}, b));
-  const float gz = S.sample_emission(box_from_world({p.x, p.y, p.z + h.z}, b)) -
-                   S.sample_emission(box_from_world({p.x, p.y, p.z - h.z}, b));
-  return {0.5f * gx, 0.5f * gy, 0.5f * gz};
+  return {0.5f * S.template emission_difference<0>(q, P.grad_dq.x),
+          0.5f * S.template emission_difference<1>(q, P.grad_dq.y),
+          0.5f * S.template emission_difference<2>(q, P.grad_dq.z)};
 }
 
 /// Reflected light sum_l r * I_l * K_l * C at one sample, before the factor r
@@ -43,7 +61,7 @@ VOLREN_HD_INLINE Vec3 gradient_at(const PassParams& P, const Sampler& S, Vec3 p,
 template <class Sampler>
 VOLREN_HD_INLINE Vec3 illumination_at(const PassParams& P, const Sampler& S, Vec3 p, Vec3 q,
                                       Vec3 eye) {
-  const Vec3 g = gradient_at(P, S, p, q);
+  const Vec3 g = gradient_at(P, S, q);
   const float glen = length(g);
   Vec3 sum{0.0f, 0.0f, 0.0f};
   if (!(glen > 1e-12f)) return sum;  // no defined normal: no reflected light

@@ -29,6 +29,7 @@ struct CameraParams {
 struct PassParams {
   Vec3 box_half;       ///< b: the box is [-b, +b] (SPEC §2)
   Vec3 grad_offset;    ///< h = (1/nx, 1/ny, 1/nz) of E, world units (SPEC §5)
+  Vec3 grad_dq;        ///< h / (2b): the same offsets in box coordinates
   Vec3 color;          ///< material colour C
   float step;          ///< Delta, world units (SPEC §4)
   float tau;           ///< opacity threshold

@@ -4,13 +4,16 @@
 // scale the whole phantom. Small features (nuclei, tubes) are made round in voxel
 // units by measuring distances in "metric" coordinates P_a = u_a * n_a / min(n),
 // which are isotropic for isotropic spacing. Randomness comes from splitmix64, an
-// integer generator defined here, so the same options give the same bytes on
-// every platform for a given build (float arithmetic uses only +, *, /, sqrtf and
-// the order of operations is fixed; nothing depends on the thread count).
+// integer generator defined here (not <random>'s distributions, whose output is
+// implementation-defined). The result is deterministic for a given build and any
+// thread count: every voxel is written by one thread with a fixed order of
+// operations. Float arithmetic uses only correctly rounded operations (+, -, *, /,
+// sqrt) and exact ones (min, max, abs, floor), so builds without FMA contraction
+// or excess precision agree across platforms too.
 //
 // Anatomy: a smooth union of ellipsoids (hindbrain, two tectal lobes, forebrain,
-// tail) with a dim interior, a bright shell just under the surface and a few
-// hundred nucleus-like blobs. Expression: two large cell bodies with axons that
+// tail) with a dim interior, a bright shell just under the surface and 900
+// nucleus-like blobs. Expression: two large cell bodies with axons that
 // cross the midline and run posteriorly, a commissure between the tectal lobes and
 // three clusters of small blobs in the head; masked to where the anatomy is > 0.
 // Both are exactly 0 outside the body, which empty-space skipping relies on.

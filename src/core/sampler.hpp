@@ -41,15 +41,22 @@ VOLREN_HD_INLINE int floor_to_int(float x) {
 }
 
 VOLREN_HD_INLINE AxisCell axis_cell(float q, int n) {
-  float g = q * static_cast<float>(n) - 0.5f;
+  const float fn = static_cast<float>(n);
+  float g = q * fn - 0.5f;
   // Keep the float->int conversion defined far outside the box; every index
   // clamps to the same edge voxel there, so the weight does not matter.
-  g = g < -1.0f ? -1.0f : (g > static_cast<float>(n) ? static_cast<float>(n) : g);
-  const int i = floor_to_int(g);
+  // (Written as single compares so that they become min/max instructions.)
+  g = g > -1.0f ? g : -1.0f;
+  g = g < fn ? g : fn;
+  const int t = static_cast<int>(g);  // truncation; g >= -1
+  const float ft = static_cast<float>(t);
+  const int i = t - (ft > g);         // floor
   AxisCell c;
-  c.w = g - static_cast<float>(i);
-  c.i0 = i < 0 ? 0 : (i > n - 1 ? n - 1 : i);
-  c.i1 = i + 1 > n - 1 ? n - 1 : i + 1;  // i >= -1, so i + 1 >= 0
+  c.w = g - (ft > g ? ft - 1.0f : ft);
+  const int last = n - 1;
+  const int lo = i > 0 ? i : 0;
+  c.i0 = lo < last ? lo : last;
+  c.i1 = i + 1 < last ? i + 1 : last;  // i >= -1, so i + 1 >= 0
   return c;
 }
 
@@ -142,6 +149,23 @@ struct SoftwareSamplerT {
   bool absorption_is_emission = false;  ///< one fetch serves both roles
 
   VOLREN_HD_INLINE float sample_emission(Vec3 q) const { return sample_trilinear(emission, q); }
+  /// E(q + dq*e_axis) - E(q - dq*e_axis): the two fetches share the cells of
+  /// the other two axes.
+  template <int Axis>
+  VOLREN_HD_INLINE float emission_difference(Vec3 q, float dq) const {
+    const TypedView<TE>& v = emission;
+    const AxisCell cx = Axis == 0 ? AxisCell{} : axis_cell(q.x, v.nx);
+    const AxisCell cy = Axis == 1 ? AxisCell{} : axis_cell(q.y, v.ny);
+    const AxisCell cz = Axis == 2 ? AxisCell{} : axis_cell(q.z, v.nz);
+    const int n = Axis == 0 ? v.nx : (Axis == 1 ? v.ny : v.nz);
+    const AxisCell plus = axis_cell(q[Axis] + dq, n);
+    const AxisCell minus = axis_cell(q[Axis] - dq, n);
+    const float ep = trilinear_typed(v.data, v.nx, v.ny, Axis == 0 ? plus : cx,
+                                     Axis == 1 ? plus : cy, Axis == 2 ? plus : cz);
+    const float em = trilinear_typed(v.data, v.nx, v.ny, Axis == 0 ? minus : cx,
+                                     Axis == 1 ? minus : cy, Axis == 2 ? minus : cz);
+    return ep - em;
+  }
   VOLREN_HD_INLINE void sample_emission_absorption(Vec3 q, float& e, float& a) const {
     e = sample_trilinear(emission, q);
     a = absorption_is_emission ? e : sample_trilinear(absorption, q);
