@@ -14,7 +14,7 @@ endif()
 include(CheckLanguage)
 check_language(CUDA)
 if(CMAKE_CUDA_COMPILER)
-  set(_volren_cuda_default OFF)  # the CUDA backend lands in a later commit
+  set(_volren_cuda_default ON)
 else()
   set(_volren_cuda_default OFF)
 endif()

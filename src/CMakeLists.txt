@@ -4,6 +4,7 @@ add_library(volren STATIC
   core/error.cpp
   core/illumination.cpp
   core/image_ops.cpp
+  core/mask.cpp
   core/math.cpp
   core/occupancy.cpp
   core/phantom.cpp
@@ -32,7 +33,7 @@ if(VOLREN_CUDA)
     set(CMAKE_CUDA20_STANDARD_COMPILE_OPTION "-std=c++20")
     set(CMAKE_CUDA20_EXTENSION_COMPILE_OPTION "-std=c++20")
   endif()
-  target_sources(volren PRIVATE cuda/cuda_backend.cu cuda/device_cache.cu)
+  target_sources(volren PRIVATE cuda/cuda_backend.cu cuda/device_cache.cu cuda/occupancy.cu)
   target_compile_definitions(volren PUBLIC VOLREN_HAVE_CUDA=1)
   target_compile_options(volren PRIVATE
     $<$<COMPILE_LANGUAGE:CUDA>:--expt-relaxed-constexpr -Xcompiler=-Wall,-Wextra -lineinfo>)

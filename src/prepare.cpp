@@ -147,6 +147,40 @@ PreparedScene prepare_scene(std::span<const Pass> passes, const Camera& camera, 
             at + ": no illumination table or no lights, so no reflected light is rendered"});
     }
 
+    if (pass.masks.size() > 1) {
+      fail(at + ".masks", "at most one masked factor set per pass is supported, got " +
+                              std::to_string(pass.masks.size()));
+    }
+    core::MaskParams mask{};
+    if (!pass.masks.empty()) {
+      const MaskedFactors& mf = pass.masks.front();
+      const std::string mat = at + ".masks[0]";
+      if (mf.mask.empty()) fail(mat + ".mask", "the mask is empty");
+      if (mf.mask.leaves().size() > static_cast<std::size_t>(core::kMaxMaskLeaves) ||
+          mf.mask.program().size() > static_cast<std::size_t>(core::kMaxMaskProgram)) {
+        fail(mat + ".mask", "combines more than " + std::to_string(core::kMaxMaskLeaves) + " volumes");
+      }
+      require_finite(mf.factors.emission, mat + ".factors.emission");
+      require_finite(mf.factors.absorption, mat + ".factors.absorption");
+      require_finite(mf.factors.reflection, mat + ".factors.reflection");
+      for (std::size_t l = 0; l < mf.mask.leaves().size(); ++l) {
+        const Mask::Leaf& leaf = mf.mask.leaves()[l];
+        const std::string lat = mat + ".mask.leaves[" + std::to_string(l) + "]";
+        require_finite(leaf.threshold, lat + ".threshold");
+        check_voxels(leaf.volume, lat, pass.allow_nonfinite, warn);
+        mask.threshold[l] = leaf.threshold;
+      }
+      mask.program_length = static_cast<int>(mf.mask.program().size());
+      for (int c = 0; c < mask.program_length; ++c) mask.program[c] = mf.mask.program()[c];
+      mask.f_e = mf.factors.emission;
+      mask.f_a = mf.factors.absorption;
+      mask.f_r = mf.factors.reflection;
+      if (mf.factors.absorption < 0.0f) {
+        warn({"negative_absorption", mat + ".factors.absorption: is negative (" +
+                                         str(mf.factors.absorption) + ")"});
+      }
+    }
+
     PreparedPass pp;
     pp.pass = &pass;
     pp.lights = pass.lights;
@@ -165,6 +199,7 @@ PreparedScene prepare_scene(std::span<const Pass> passes, const Camera& camera, 
     p.f_r = pass.factors.reflection;
     p.lights = nullptr;
     p.light_count = static_cast<int>(pass.lights.size());
+    p.mask = mask;
     p.precomputed_gradient = pass.has_precomputed_gradient();
     p.illuminate = illuminate;
     scene.passes.push_back(std::move(pp));

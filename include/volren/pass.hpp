@@ -22,6 +22,48 @@ struct Factors {
   float reflection = 1.0f;
 };
 
+/// A region of the box for masks (the paper's Boolean operations, §4.1.1):
+/// where a volume's trilinear sample exceeds a threshold, combined with union,
+/// intersection and difference into any expression of at most kMaxLeaves
+/// volumes. Evaluated per sample in box coordinates, like every role, so a fade
+/// changes no volume data. A default-constructed Mask is empty (inside nowhere).
+class Mask {
+ public:
+  static constexpr int kMaxLeaves = 4;
+
+  struct Leaf {
+    Volume volume;
+    float threshold = 0.5f;
+  };
+  /// Postfix program: code >= 0 pushes "leaf[code](q) > threshold"; the
+  /// negative codes pop two values and push their combination.
+  static constexpr int kUnite = -1;
+  static constexpr int kIntersect = -2;
+  static constexpr int kSubtract = -3;
+
+  Mask() = default;
+  /// Inside where volume(q) > threshold.
+  static Mask threshold(Volume volume, float threshold = 0.5f);
+  Mask unite(const Mask& other) const;      ///< this OR other
+  Mask intersect(const Mask& other) const;  ///< this AND other
+  Mask subtract(const Mask& other) const;   ///< this AND NOT other
+
+  bool empty() const { return program_.empty(); }
+  const std::vector<Leaf>& leaves() const { return leaves_; }
+  const std::vector<int>& program() const { return program_; }
+
+ private:
+  Mask combined(const Mask& other, int op) const;
+  std::vector<Leaf> leaves_;
+  std::vector<int> program_;
+};
+
+/// Factors applied to E, A, Rf samples inside a mask (multiplied with the pass factors).
+struct MaskedFactors {
+  Mask mask;
+  Factors factors;
+};
+
 /// Parameters (type, default, meaning) are documented once in docs/parameters.md.
 struct Pass {
   std::optional<Volume> emission;    ///< E; defines the box (SPEC §2). Required.
@@ -38,6 +80,8 @@ struct Pass {
   Vec3 element_size{1.0f, 1.0f, 1.0f};  ///< voxel spacing (x, y, z), each > 0
   /// Step along the ray in world units; unset = SPEC §4 default from E's dims.
   std::optional<float> step;
+  /// Region-dependent factors (at most one in this version; see Mask).
+  std::vector<MaskedFactors> masks;
   /// NaN/Inf voxels: false = error, true = warning with the count (they are
   /// then sampled as they are and may spread to pixels).
   bool allow_nonfinite = false;

@@ -86,13 +86,33 @@ VOLREN_HD_INLINE Vec3 illumination_at(const PassParams& P, const Sampler& S, Vec
   return sum;
 }
 
-/// Colour s of the sample at world point p (SPEC §5) given its scaled emission e.
+/// Whether q lies inside the pass's mask: the postfix program evaluated with a
+/// bit stack (no arrays indexed at run time, so nothing spills on the GPU).
+template <class Sampler>
+VOLREN_HD_INLINE bool inside_mask(const MaskParams& M, const Sampler& S, Vec3 q) {
+  unsigned stack = 0;
+  for (int i = 0; i < M.program_length; ++i) {
+    const int code = M.program[i];
+    if (code >= 0) {
+      stack = (stack << 1) | (S.sample_mask(code, q) > M.threshold[code] ? 1u : 0u);
+    } else {
+      const unsigned b = stack & 1u, a = (stack >> 1) & 1u;
+      stack >>= 2;
+      const unsigned r = code == -1 ? (a | b) : (code == -2 ? (a & b) : (a & ~b & 1u));
+      stack = (stack << 1) | r;
+    }
+  }
+  return (stack & 1u) != 0;
+}
+
+/// Colour s of the sample at world point p (SPEC §5) given its scaled emission
+/// e; f_r is the reflection factor in effect at the sample.
 template <class Sampler>
 VOLREN_HD_INLINE Vec3 shade_sample(const PassParams& P, const Sampler& S, Vec3 p, Vec3 q, Vec3 eye,
-                                   float e) {
+                                   float e, float f_r) {
   Vec3 s = (e * P.step) * P.color;  // c_em = e * Delta * C
   if (P.illuminate) {
-    const float r = P.f_r * S.sample_reflection(q);
+    const float r = f_r * S.sample_reflection(q);
     if (r != 0.0f) {
       const Vec3 light = illumination_at(P, S, p, q, eye);
       s = s + r * hadamard(light, P.color);
@@ -131,8 +151,15 @@ VOLREN_HD_INLINE Rgba integrate_ray(const PassParams& P, const Sampler& S, const
     // alpha = 1 - exp(0) = 0 exactly: the sample cannot change S.
     if (a == 0.0f) continue;
     e *= P.f_e;
+    float f_r = P.f_r;
+    if (P.mask.program_length > 0 && inside_mask(P.mask, S, q)) {
+      a *= P.mask.f_a;
+      if (a == 0.0f) continue;
+      e *= P.mask.f_e;
+      f_r *= P.mask.f_r;
+    }
     const float alpha = 1.0f - expf(-a * dt);
-    const Vec3 s = shade_sample(P, S, p, q, ray.origin, e);
+    const Vec3 s = shade_sample(P, S, p, q, ray.origin, e, f_r);
     const float w = (1.0f - acc.a) * alpha;
     acc.r += w * s.x;
     acc.g += w * s.y;

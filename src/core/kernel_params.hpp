@@ -24,6 +24,18 @@ struct CameraParams {
   int height;
 };
 
+/// A pass's mask (Pass::masks) as the integrator sees it: a postfix program
+/// over at most kMaxMaskLeaves thresholded volumes (see volren::Mask).
+constexpr int kMaxMaskLeaves = 4;
+constexpr int kMaxMaskProgram = 2 * kMaxMaskLeaves - 1;
+
+struct MaskParams {
+  int program_length;               ///< 0 = no mask
+  int program[kMaxMaskProgram];     ///< >= 0: push leaf; -1 unite, -2 intersect, -3 subtract
+  float threshold[kMaxMaskLeaves];  ///< inside leaf i where its sample > threshold[i]
+  float f_e, f_a, f_r;              ///< factors applied inside the mask
+};
+
 /// SPEC §2-6 parameters of one pass. Light list lives in memory the backend
 /// owns (host array for the CPU, device buffer for CUDA).
 struct PassParams {
@@ -38,12 +50,14 @@ struct PassParams {
   float f_r;           ///< reflection factor
   const Light* lights; ///< light_count lights in world coordinates
   int light_count;
+  MaskParams mask;
   bool precomputed_gradient;  ///< sample Gx, Gy, Gz instead of central differences
   bool illuminate;            ///< an illumination table and at least one light exist
 };
 
 static_assert(std::is_trivially_copyable_v<CameraParams>);
 static_assert(std::is_trivially_copyable_v<PassParams>);
+static_assert(std::is_trivially_copyable_v<MaskParams>);
 
 /// Premultiplied RGBA accumulator.
 struct Rgba {

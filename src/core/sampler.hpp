@@ -146,6 +146,7 @@ struct SoftwareSamplerT {
   VolumeView reflection;
   VolumeView gradient[3];
   VolumeView illumination;
+  VolumeView mask[kMaxMaskLeaves];
   bool absorption_is_emission = false;  ///< one fetch serves both roles
 
   VOLREN_HD_INLINE float sample_emission(Vec3 q) const { return sample_trilinear(emission, q); }
@@ -178,6 +179,7 @@ struct SoftwareSamplerT {
   VOLREN_HD_INLINE float sample_illumination(Vec3 q) const {
     return sample_trilinear(illumination, q);
   }
+  VOLREN_HD_INLINE float sample_mask(int leaf, Vec3 q) const { return sample_trilinear(mask[leaf], q); }
 };
 
 /// The float32 instance, used where the emission type is float (tests, tools).

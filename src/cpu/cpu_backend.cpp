@@ -34,6 +34,10 @@ core::SoftwareSamplerT<TE> make_sampler(const Pass& pass) {
     s.gradient[2] = view_of(*pass.gradient_z);
   }
   if (pass.illumination) s.illumination = view_of(*pass.illumination);
+  if (!pass.masks.empty()) {
+    const auto& leaves = pass.masks.front().mask.leaves();
+    for (std::size_t l = 0; l < leaves.size(); ++l) s.mask[l] = view_of(leaves[l].volume);
+  }
   return s;
 }
 

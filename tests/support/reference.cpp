@@ -104,6 +104,11 @@ struct PassRef {
   double step;
   D3 b;  // box half extents
   D3 h;  // central-difference offsets (world units)
+  // Pass::masks (at most one): leaf fields, thresholds, postfix program, factors inside.
+  std::vector<Field> mask_leaves;
+  std::vector<double> mask_thresholds;
+  std::vector<int> mask_program;
+  double m_e = 1.0, m_a = 1.0, m_r = 1.0;
 
   explicit PassRef(const Pass& pass)
       : emission(*pass.emission),
@@ -120,6 +125,17 @@ struct PassRef {
       gradient[2].emplace(*pass.gradient_z);
     }
     if (pass.illumination) table.emplace(*pass.illumination);
+    if (!pass.masks.empty()) {
+      const MaskedFactors& mf = pass.masks.front();
+      for (const Mask::Leaf& leaf : mf.mask.leaves()) {
+        mask_leaves.emplace_back(leaf.volume);
+        mask_thresholds.push_back(leaf.threshold);
+      }
+      mask_program = mf.mask.program();
+      m_e = mf.factors.emission;
+      m_a = mf.factors.absorption;
+      m_r = mf.factors.reflection;
+    }
     for (const Light& l : pass.lights) lights.push_back({to_d3(l.position), to_d3(l.color)});
     const Dims n = pass.emission->dims();
     const double nx = static_cast<double>(n.x);
@@ -129,6 +145,27 @@ struct PassRef {
     b = {1.0, (s.y * ny) / (s.x * nx), (s.z * nz) / (s.x * nx)};
     h = {1.0 / nx, 1.0 / ny, 1.0 / nz};
     step = pass.step ? static_cast<double>(*pass.step) : reference_default_step(n);
+  }
+
+  // The mask expression at q: leaves are "sample > threshold", combined by the
+  // program's union (-1), intersection (-2) and difference (-3).
+  bool inside_mask(D3 q) const {
+    if (mask_program.empty()) return false;
+    std::vector<bool> stack;
+    for (int code : mask_program) {
+      if (code >= 0) {
+        stack.push_back(mask_leaves[code].sample(q) > mask_thresholds[code]);
+        continue;
+      }
+      const bool rhs = stack.back();
+      stack.pop_back();
+      const bool lhs = stack.back();
+      stack.pop_back();
+      if (code == -1) stack.push_back(lhs || rhs);
+      else if (code == -2) stack.push_back(lhs && rhs);
+      else stack.push_back(lhs && !rhs);
+    }
+    return stack.back();
   }
 
   D3 box_coords(D3 p) const {
@@ -155,10 +192,10 @@ D3 gradient(const PassRef& P, D3 p, D3 q) {
 }
 
 // SPEC §5: colour s of one sample at world point p seen from eye o.
-D3 shade(const PassRef& P, D3 p, D3 q, D3 o, double e) {
+D3 shade(const PassRef& P, D3 p, D3 q, D3 o, double e, double f_r) {
   D3 s = (e * P.step) * P.color;
   if (!P.table || P.lights.empty()) return s;
-  const double r = P.f_r * P.reflection.sample(q);
+  const double r = f_r * P.reflection.sample(q);
   const D3 g = gradient(P, p, q);
   const double glen = norm(g);
   if (glen <= 1e-12) return s;
@@ -214,10 +251,16 @@ Accum integrate(const PassRef& P, D3 o, D3 w, double& margin) {
     if (t > t1) break;
     const D3 p = o + t * w;
     const D3 q = P.box_coords(p);
-    const double e = P.f_e * P.emission.sample(q);
-    const double a = P.f_a * P.absorption.sample(q);
+    double e = P.f_e * P.emission.sample(q);
+    double a = P.f_a * P.absorption.sample(q);
+    double f_r = P.f_r;
+    if (P.inside_mask(q)) {
+      e *= P.m_e;
+      a *= P.m_a;
+      f_r *= P.m_r;
+    }
     const double alpha = 1.0 - std::exp(-a * P.step);
-    const D3 s = shade(P, p, q, o, e);
+    const D3 s = shade(P, p, q, o, e, f_r);
     const double weight = (1.0 - acc.a) * alpha;
     acc.r += weight * s.x;
     acc.g += weight * s.y;

@@ -1,0 +1,402 @@
+// The CUDA backend: one kernel launch per pass running core::integrate_ray
+// (the same integrator as the CPU backend) over texture-object samplers, with
+// volumes kept resident by DeviceCache (SPEC §10).
+//
+// Per frame the backend allocates nothing once its buffers have grown to the
+// image and light-list sizes in use: the output image, the light list and the
+// pinned staging buffers are reused. Everything runs on the backend's one
+// stream; render() returns after the image has been read back.
+#include <cuda_runtime.h>
+
+#include <algorithm>
+#include <cstdlib>
+#include <cstring>
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "backend.hpp"
+#include "core/integrator.hpp"
+#include "core/ray.hpp"
+#include "cuda/cuda_backend.hpp"
+#include "cuda/cuda_check.hpp"
+#include "cuda/device_cache.cuh"
+#include "cuda/occupancy.cuh"
+#include "cuda/texture_sampler.cuh"
+#include "volren/error.hpp"
+
+namespace volren {
+namespace cuda {
+namespace {
+
+constexpr int kBlockX = 16;
+constexpr int kBlockY = 8;
+/// Largest width or height accepted; the grid allows far more, but beyond
+/// this the output buffer alone would not fit any current card.
+constexpr int kMaxImageDimension = 32768;
+
+/// One pass over the image. Pass 0 writes the output, later passes add to it
+/// (passes are rendered separately and summed, SPEC §14).
+/// `Iterator` is core::SkipEmptySpace (exact empty-space skipping over the
+/// absorption volume's occupancy grid) or core::AllSamples.
+template <class Iterator>
+__global__ void __launch_bounds__(kBlockX* kBlockY)
+    render_pass_kernel(core::PassParams params, TextureSampler sampler, core::CameraParams camera,
+                       float4* out, bool accumulate, Iterator iterator) {
+  const int px = static_cast<int>(blockIdx.x * blockDim.x + threadIdx.x);
+  const int py = static_cast<int>(blockIdx.y * blockDim.y + threadIdx.y);
+  if (px >= camera.width || py >= camera.height) return;
+  const core::Ray ray = core::camera_ray(camera, px, py);
+  const core::Rgba c = core::integrate_ray(params, sampler, ray, iterator);
+  const std::size_t i = static_cast<std::size_t>(py) * camera.width + px;
+  float4 o = make_float4(c.r, c.g, c.b, c.a);
+  if (accumulate) {
+    const float4 prev = out[i];
+    o = make_float4(prev.x + o.x, prev.y + o.y, prev.z + o.z, prev.w + o.w);
+  }
+  out[i] = o;
+}
+
+/// Makes `device` current for the scope and restores the previous device.
+class DeviceScope {
+ public:
+  explicit DeviceScope(int device) {
+    VOLREN_CUDA_CHECK(cudaGetDevice(&previous_));
+    if (previous_ != device) VOLREN_CUDA_CHECK(cudaSetDevice(device));
+  }
+  ~DeviceScope() { VOLREN_CUDA_CHECK_NOTHROW(cudaSetDevice(previous_)); }
+  DeviceScope(const DeviceScope&) = delete;
+  DeviceScope& operator=(const DeviceScope&) = delete;
+
+ private:
+  int previous_ = 0;
+};
+
+/// A device allocation that only grows.
+template <class T>
+class DeviceBuffer {
+ public:
+  ~DeviceBuffer() { release(); }
+  T* data() const { return data_; }
+  std::size_t capacity() const { return capacity_; }
+  std::size_t bytes() const { return capacity_ * sizeof(T); }
+  /// Bytes that reserve(count) would allocate (0 when it already fits).
+  std::size_t growth_bytes(std::size_t count) const {
+    return count > capacity_ ? count * sizeof(T) : 0;
+  }
+  void reserve(std::size_t count) {
+    if (count <= capacity_) return;
+    release();
+    VOLREN_CUDA_CHECK(cudaMalloc(&data_, count * sizeof(T)));
+    capacity_ = count;
+  }
+  void release() noexcept {
+    if (data_) VOLREN_CUDA_CHECK_NOTHROW(cudaFree(data_));
+    data_ = nullptr;
+    capacity_ = 0;
+  }
+
+ private:
+  T* data_ = nullptr;
+  std::size_t capacity_ = 0;
+};
+
+class CudaBackend final : public detail::BackendImpl {
+ public:
+  explicit CudaBackend(int device) : device_(device) {
+    DeviceScope scope(device_);
+    cudaDeviceProp prop{};
+    VOLREN_CUDA_CHECK(cudaGetDeviceProperties(&prop, device_));
+    name_ = prop.name;
+    // A kernel image for this device must exist (sm_80/sm_90 code, PTX).
+    cudaFuncAttributes attr{};
+    const cudaError_t err = cudaFuncGetAttributes(&attr, render_pass_kernel<core::AllSamples>);
+    if (err != cudaSuccess) {
+      (void)cudaGetLastError();
+      throw Error(ErrorCategory::unsupported, "device",
+                  "CUDA device " + std::to_string(device_) + " (" + name_ +
+                      ", compute capability " + std::to_string(prop.major) + "." +
+                      std::to_string(prop.minor) +
+                      ") cannot run this build's kernels: " + cudaGetErrorString(err));
+    }
+    max_dimension_ =
+        static_cast<int>(std::min({static_cast<long long>(kMaxImageDimension),
+                                   static_cast<long long>(prop.maxGridSize[0]) * kBlockX,
+                                   static_cast<long long>(prop.maxGridSize[1]) * kBlockY}));
+    const Dims max_extent{static_cast<std::size_t>(prop.maxTexture3D[0]),
+                          static_cast<std::size_t>(prop.maxTexture3D[1]),
+                          static_cast<std::size_t>(prop.maxTexture3D[2])};
+    // VOLREN_CUDA_EMPTY_SPACE=0 turns empty-space skipping off (same image;
+    // for measuring what it gains).
+    if (const char* env = std::getenv("VOLREN_CUDA_EMPTY_SPACE"); env && std::strcmp(env, "0") == 0) {
+      skip_empty_space_ = false;
+    }
+    try {
+      VOLREN_CUDA_CHECK(cudaStreamCreateWithFlags(&stream_, cudaStreamNonBlocking));
+      for (cudaEvent_t& e : events_) VOLREN_CUDA_CHECK(cudaEventCreate(&e));
+      cache_ = std::make_unique<DeviceCache>(stream_, max_extent);
+    } catch (...) {
+      destroy_handles();  // the destructor does not run for a failed constructor
+      throw;
+    }
+  }
+
+  ~CudaBackend() override {
+    VOLREN_CUDA_CHECK_NOTHROW(cudaSetDevice(device_));
+    release_all();
+    cache_.reset();
+    destroy_handles();
+  }
+
+  Backend kind() const override { return Backend::cuda; }
+  std::string device_name() const override { return name_; }
+  int max_image_dimension() const override { return max_dimension_; }
+
+  void render(const detail::PreparedScene& scene, Image& out) override {
+    DeviceScope scope(device_);
+    const std::size_t pixels = static_cast<std::size_t>(scene.width) * scene.height;
+    std::size_t light_count = 0;
+    for (const detail::PreparedPass& p : scene.passes) light_count += p.lights.size();
+
+    VOLREN_CUDA_CHECK(cudaEventRecord(events_[0], stream_));
+    const std::vector<VolumeUse> uses = collect_uses(scene);
+    std::size_t occupancy_bytes = 0;
+    if (skip_empty_space_) {
+      for (const detail::PreparedPass& p : scene.passes) {
+        const Volume& a = *p.pass->absorption;
+        if (!a.is_constant() && occupancy_.find(a.id()) == occupancy_.end()) {
+          occupancy_bytes += DeviceOccupancy::bytes_for(a.dims());
+        }
+      }
+    }
+    cache_->ensure_resident(uses, output_.growth_bytes(pixels) + lights_.growth_bytes(light_count) +
+                                      occupancy_bytes);
+    update_occupancy(scene);
+    output_.reserve(pixels);
+    lights_.reserve(std::max<std::size_t>(light_count, 1));
+    host_lights_.clear();
+    for (const detail::PreparedPass& p : scene.passes) {
+      host_lights_.insert(host_lights_.end(), p.lights.begin(), p.lights.end());
+    }
+    if (!host_lights_.empty()) {
+      // Pageable source: the runtime has copied it out when this returns.
+      VOLREN_CUDA_CHECK(cudaMemcpyAsync(lights_.data(), host_lights_.data(),
+                                        host_lights_.size() * sizeof(Light), cudaMemcpyHostToDevice,
+                                        stream_));
+    }
+    VOLREN_CUDA_CHECK(cudaEventRecord(events_[1], stream_));
+
+    if (scene.passes.empty()) {
+      VOLREN_CUDA_CHECK(cudaMemsetAsync(output_.data(), 0, pixels * sizeof(float4), stream_));
+    }
+    const dim3 block(kBlockX, kBlockY);
+    const dim3 grid((scene.width + kBlockX - 1) / kBlockX, (scene.height + kBlockY - 1) / kBlockY);
+    std::size_t light_offset = 0;
+    for (std::size_t i = 0; i < scene.passes.size(); ++i) {
+      const detail::PreparedPass& p = scene.passes[i];
+      core::PassParams params = p.params;
+      params.lights = lights_.data() + light_offset;
+      params.light_count = static_cast<int>(p.lights.size());
+      light_offset += p.lights.size();
+      const TextureSampler sampler = make_sampler(p);
+      const Volume& absorption = *p.pass->absorption;
+      const auto occ = occupancy_.find(absorption.id());
+      if (skip_empty_space_ && !absorption.is_constant() && occ != occupancy_.end()) {
+        const core::SkipEmptySpace skip{occ->second.grid(), params.box_half};
+        render_pass_kernel<<<grid, block, 0, stream_>>>(params, sampler, scene.camera,
+                                                        output_.data(), i > 0, skip);
+      } else {
+        render_pass_kernel<<<grid, block, 0, stream_>>>(params, sampler, scene.camera,
+                                                        output_.data(), i > 0, core::AllSamples{});
+      }
+      VOLREN_CUDA_CHECK_LAUNCH("render_pass_kernel");
+    }
+    VOLREN_CUDA_CHECK(cudaEventRecord(events_[2], stream_));
+
+    if (out.width != scene.width || out.height != scene.height || out.rgba.size() != pixels * 4) {
+      out = Image(scene.width, scene.height);
+    }
+    VOLREN_CUDA_CHECK(cudaMemcpyAsync(out.rgba.data(), output_.data(), pixels * sizeof(float4),
+                                      cudaMemcpyDeviceToHost, stream_));
+    VOLREN_CUDA_CHECK(cudaEventRecord(events_[3], stream_));
+    VOLREN_CUDA_CHECK(cudaStreamSynchronize(stream_));
+
+    VOLREN_CUDA_CHECK(cudaEventElapsedTime(&timings_.upload_ms, events_[0], events_[1]));
+    VOLREN_CUDA_CHECK(cudaEventElapsedTime(&timings_.render_ms, events_[1], events_[2]));
+    VOLREN_CUDA_CHECK(cudaEventElapsedTime(&timings_.readback_ms, events_[2], events_[3]));
+    VOLREN_CUDA_CHECK(cudaEventElapsedTime(&timings_.total_ms, events_[0], events_[3]));
+  }
+
+  MemoryReport memory_report() const override {
+    DeviceScope scope(device_);
+    MemoryReport r;
+    cache_->fill_report(r);
+    std::size_t buffers = output_.bytes() + lights_.bytes();
+    for (const auto& [id, occ] : occupancy_) buffers += occ.bytes();
+    r.buffer_bytes += buffers;
+    r.resident_bytes += buffers;
+    VOLREN_CUDA_CHECK(cudaMemGetInfo(&r.device_free_bytes, &r.device_total_bytes));
+    return r;
+  }
+
+  void release() override {
+    DeviceScope scope(device_);
+    release_all();
+  }
+
+  const detail::CudaFrameTimings& timings() const { return timings_; }
+
+ private:
+  void release_all() noexcept {
+    if (stream_) VOLREN_CUDA_CHECK_NOTHROW(cudaStreamSynchronize(stream_));
+    if (cache_) cache_->release();
+    occupancy_.clear();
+    output_.release();
+    lights_.release();
+    host_lights_.clear();
+    host_lights_.shrink_to_fit();
+  }
+
+  void destroy_handles() noexcept {
+    for (cudaEvent_t& e : events_) {
+      if (e) VOLREN_CUDA_CHECK_NOTHROW(cudaEventDestroy(e));
+      e = nullptr;
+    }
+    if (stream_) VOLREN_CUDA_CHECK_NOTHROW(cudaStreamDestroy(stream_));
+    stream_ = nullptr;
+  }
+
+  /// Builds (on the GPU) the occupancy grid of every non-constant absorption
+  /// volume whose version changed, and frees the grids no pass uses now.
+  void update_occupancy(const detail::PreparedScene& scene) {
+    if (!skip_empty_space_) return;
+    std::map<std::uint64_t, bool> used;
+    for (const detail::PreparedPass& p : scene.passes) {
+      const Volume& a = *p.pass->absorption;
+      if (a.is_constant()) continue;
+      used[a.id()] = true;
+      occupancy_[a.id()].build(a.id(), a.version(), cache_->array(a.id()), a.dims(), stream_);
+    }
+    for (auto it = occupancy_.begin(); it != occupancy_.end();) {
+      it = used.count(it->first) ? std::next(it) : occupancy_.erase(it);
+    }
+  }
+
+  /// The non-constant volumes the integrator will sample, one entry per id
+  /// with all its roles. Reflection, gradients and the illumination table are
+  /// only sampled when the pass has reflected light.
+  static std::vector<VolumeUse> collect_uses(const detail::PreparedScene& scene) {
+    std::vector<VolumeUse> uses;
+    std::map<std::uint64_t, std::size_t> index;
+    auto add = [&](const Volume& v, const char* role, std::size_t pass) {
+      if (v.is_constant()) return;
+      auto [it, inserted] = index.emplace(v.id(), uses.size());
+      if (inserted) {
+        uses.push_back({&v, {}, "passes[" + std::to_string(pass) + "]." + role});
+      }
+      std::vector<std::string>& roles = uses[it->second].roles;
+      if (std::find(roles.begin(), roles.end(), role) == roles.end()) roles.emplace_back(role);
+    };
+    for (std::size_t i = 0; i < scene.passes.size(); ++i) {
+      const detail::PreparedPass& pp = scene.passes[i];
+      const Pass& p = *pp.pass;
+      add(*p.emission, "emission", i);
+      add(*p.absorption, "absorption", i);
+      if (!p.masks.empty()) {
+        for (const Mask::Leaf& leaf : p.masks.front().mask.leaves()) add(leaf.volume, "mask", i);
+      }
+      if (!pp.params.illuminate) continue;
+      add(p.reflection, "reflection", i);
+      if (pp.params.precomputed_gradient) {
+        add(*p.gradient_x, "gradient_x", i);
+        add(*p.gradient_y, "gradient_y", i);
+        add(*p.gradient_z, "gradient_z", i);
+      }
+      add(*p.illumination, "illumination", i);
+    }
+    return uses;
+  }
+
+  TextureRole role(const Volume& v) const {
+    TextureRole r;
+    if (v.is_constant()) {
+      r.value = v.at(0, 0, 0);
+      r.is_constant = true;
+    } else {
+      r.texture = cache_->texture(v.id());
+      r.is_constant = false;
+    }
+    return r;
+  }
+
+  TextureSampler make_sampler(const detail::PreparedPass& pp) const {
+    const Pass& p = *pp.pass;
+    TextureSampler s;
+    s.emission = role(*p.emission);
+    s.absorption = role(*p.absorption);
+    s.absorption_is_emission = p.emission->id() == p.absorption->id();
+    if (!p.masks.empty()) {
+      const auto& leaves = p.masks.front().mask.leaves();
+      for (std::size_t l = 0; l < leaves.size(); ++l) s.mask[l] = role(leaves[l].volume);
+    }
+    if (pp.params.illuminate) {
+      s.reflection = role(p.reflection);
+      if (pp.params.precomputed_gradient) {
+        s.gradient[0] = role(*p.gradient_x);
+        s.gradient[1] = role(*p.gradient_y);
+        s.gradient[2] = role(*p.gradient_z);
+      }
+      s.illumination = role(*p.illumination);
+    }
+    return s;
+  }
+
+  std::map<std::uint64_t, DeviceOccupancy> occupancy_;  ///< by absorption volume id
+  bool skip_empty_space_ = true;
+  int device_;
+  std::string name_;
+  int max_dimension_ = 0;
+  cudaStream_t stream_ = nullptr;
+  cudaEvent_t events_[4] = {nullptr, nullptr, nullptr, nullptr};
+  std::unique_ptr<DeviceCache> cache_;
+  DeviceBuffer<float4> output_;
+  DeviceBuffer<Light> lights_;
+  std::vector<Light> host_lights_;
+  detail::CudaFrameTimings timings_;
+};
+
+}  // namespace
+}  // namespace cuda
+
+namespace detail {
+
+int cuda_device_count() noexcept {
+  int count = 0;
+  if (cudaGetDeviceCount(&count) != cudaSuccess) {
+    (void)cudaGetLastError();  // no driver or no device: not an error here
+    return 0;
+  }
+  return count;
+}
+
+std::unique_ptr<BackendImpl> make_cuda_backend(int device) {
+  const int count = cuda_device_count();
+  if (device < 0 || device >= count) {
+    throw Error(ErrorCategory::unsupported, "device",
+                "CUDA device " + std::to_string(device) + " is not available (" +
+                    std::to_string(count) + " usable CUDA device(s))");
+  }
+  return std::make_unique<cuda::CudaBackend>(device);
+}
+
+CudaFrameTimings cuda_frame_timings(const BackendImpl& backend) {
+  const auto* cuda_backend = dynamic_cast<const cuda::CudaBackend*>(&backend);
+  if (!cuda_backend) {
+    throw Error(ErrorCategory::invalid_argument, "backend", "is not the CUDA backend");
+  }
+  return cuda_backend->timings();
+}
+
+}  // namespace detail
+}  // namespace volren

@@ -1,0 +1,55 @@
+// The empty-space occupancy grid (core/empty_space.hpp) built on the GPU.
+//
+// For each absorption volume the backend keeps a grid of kCellVoxels^3 cells
+// marking where any voxel within kDilation voxels is non-zero -- the same
+// grid, cell for cell, as core::build_occupancy on the host. It is built from
+// the resident cudaArray by two kernels (sub-cell flags, then dilation into
+// cells) whenever the volume's version changes, and read by the integrator's
+// SkipEmptySpace iterator. The skip is exact: skipped samples have a == 0.
+#pragma once
+
+#include <cuda_runtime.h>
+
+#include <cstdint>
+
+#include "core/empty_space.hpp"
+#include "volren/volume.hpp"
+
+namespace volren::cuda {
+
+class DeviceOccupancy {
+ public:
+  DeviceOccupancy() = default;
+  ~DeviceOccupancy() { release(); }
+  DeviceOccupancy(const DeviceOccupancy&) = delete;
+  DeviceOccupancy& operator=(const DeviceOccupancy&) = delete;
+
+  /// Device bytes build() needs for a volume of dims n (cells plus sub-cells).
+  static std::size_t bytes_for(Dims n);
+
+  /// (Re)builds the grid from `array` (the volume's voxels, dims n) on `stream`
+  /// unless it already describes (id, version). Buffers are reused when the
+  /// dims do not change.
+  void build(std::uint64_t id, std::uint64_t version, cudaArray_t array, Dims n,
+             cudaStream_t stream);
+
+  core::OccupancyGrid grid() const;
+  std::size_t bytes() const { return cell_bytes_ + sub_bytes_; }
+  std::uint64_t builds() const { return builds_; }
+  void release() noexcept;
+
+ private:
+  std::uint64_t id_ = 0;
+  std::uint64_t version_ = 0;
+  cudaArray_t source_ = nullptr;
+  cudaTextureObject_t point_texture_ = 0;  ///< exact voxel reads of source_
+  Dims dims_{0, 0, 0};
+  int mx_ = 0, my_ = 0, mz_ = 0;
+  std::uint8_t* cells_ = nullptr;
+  std::uint8_t* sub_ = nullptr;
+  std::size_t cell_bytes_ = 0;
+  std::size_t sub_bytes_ = 0;
+  std::uint64_t builds_ = 0;
+};
+
+}  // namespace volren::cuda

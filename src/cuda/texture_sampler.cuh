@@ -1,0 +1,62 @@
+// The integrator's sampler interface (see core::SoftwareSampler) over CUDA
+// texture objects.
+//
+// Each role is a 3-D texture with normalized coordinates, linear filtering and
+// clamp addressing, which is exactly the cell-centred trilinear sampling of
+// SPEC §2 (with the hardware's 8-bit fixed-point filter weights). uint8/uint16
+// volumes are read with cudaReadModeNormalizedFloat, so they stay 1 or 2 bytes
+// per voxel on the device and still sample as value/255 or value/65535. A 1x1x1
+// volume samples to one value everywhere and is held here as that value.
+#pragma once
+
+#include <cuda_runtime.h>
+
+#include "core/kernel_params.hpp"
+#include "volren/math.hpp"
+
+namespace volren::cuda {
+
+struct TextureRole {
+  cudaTextureObject_t texture = 0;
+  float value = 0.0f;  ///< the sample everywhere when is_constant
+  bool is_constant = true;
+
+  __device__ __forceinline__ float fetch(Vec3 q) const {
+    return is_constant ? value : tex3D<float>(texture, q.x, q.y, q.z);
+  }
+};
+
+struct TextureSampler {
+  TextureRole emission;
+  TextureRole absorption;
+  TextureRole reflection;
+  TextureRole gradient[3];
+  TextureRole illumination;
+  TextureRole mask[core::kMaxMaskLeaves];
+  bool absorption_is_emission = false;  ///< one fetch serves both roles
+
+  __device__ __forceinline__ float sample_emission(Vec3 q) const { return emission.fetch(q); }
+  /// E(q + dq*e_axis) - E(q - dq*e_axis) (central differences, see core::gradient_at).
+  template <int Axis>
+  __device__ __forceinline__ float emission_difference(Vec3 q, float dq) const {
+    Vec3 plus = q, minus = q;
+    if (Axis == 0) { plus.x += dq; minus.x -= dq; }
+    if (Axis == 1) { plus.y += dq; minus.y -= dq; }
+    if (Axis == 2) { plus.z += dq; minus.z -= dq; }
+    return emission.fetch(plus) - emission.fetch(minus);
+  }
+  __device__ __forceinline__ void sample_emission_absorption(Vec3 q, float& e, float& a) const {
+    e = emission.fetch(q);
+    a = absorption_is_emission ? e : absorption.fetch(q);
+  }
+  __device__ __forceinline__ float sample_reflection(Vec3 q) const { return reflection.fetch(q); }
+  __device__ __forceinline__ Vec3 sample_gradient(Vec3 q) const {
+    return {gradient[0].fetch(q), gradient[1].fetch(q), gradient[2].fetch(q)};
+  }
+  __device__ __forceinline__ float sample_illumination(Vec3 q) const {
+    return illumination.fetch(q);
+  }
+  __device__ __forceinline__ float sample_mask(int leaf, Vec3 q) const { return mask[leaf].fetch(q); }
+};
+
+}  // namespace volren::cuda

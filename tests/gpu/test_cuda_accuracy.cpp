@@ -1,0 +1,183 @@
+// CUDA backend vs CPU backend (SPEC §11): relative L2 < 1e-2 and no NaN/Inf,
+// on seeded random scenes and on the case-study phantom. The CPU backend is
+// itself held to 1e-4 of an independent float64 evaluation by
+// tests/test_accuracy.cpp, so this bounds the CUDA error against the spec.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <random>
+#include <vector>
+
+#include "gpu/gpu_scenes.hpp"
+#include "volren/volren.hpp"
+
+namespace volren::gpu_test {
+namespace {
+
+constexpr double kTolerance = 1e-2;
+
+TEST(CudaSelection, AutomaticPicksCudaWhenADeviceExists) {
+  VOLREN_REQUIRE_CUDA();
+  Renderer r;  // automatic (unless VOLREN_BACKEND overrides)
+  if (std::getenv("VOLREN_BACKEND") == nullptr) {
+    EXPECT_EQ(r.backend(), Backend::cuda);
+  }
+  Renderer c = cuda_renderer();
+  EXPECT_EQ(c.backend(), Backend::cuda);
+  EXPECT_FALSE(c.device_name().empty());
+  EXPECT_GE(c.max_image_dimension(), 8192);
+  std::printf("CUDA device: %s, max image dimension %d\n", c.device_name().c_str(),
+              c.max_image_dimension());
+}
+
+TEST(CudaSelection, DeviceOutOfRangeIsAnError) {
+  VOLREN_REQUIRE_CUDA();
+  RendererOptions o;
+  o.backend = Backend::cuda;
+  o.device = 1 << 20;
+  EXPECT_THROW({ Renderer r(o); }, Error);
+}
+
+class CudaVsCpuRandom : public ::testing::TestWithParam<std::uint32_t> {};
+
+TEST_P(CudaVsCpuRandom, RelativeL2Below1e2) {
+  VOLREN_REQUIRE_CUDA();
+  const RandomScene s = random_scene(GetParam());
+  SCOPED_TRACE(s.description);
+  Renderer gpu = cuda_renderer();
+  Renderer cpu = cpu_renderer();
+  const Image g = gpu.render(s.passes, s.camera, s.width, s.height);
+  const Image c = cpu.render(s.passes, s.camera, s.width, s.height);
+  ASSERT_EQ(g.rgba.size(), c.rgba.size());
+  EXPECT_TRUE(all_finite(g));
+  ASSERT_GT(l2_norm(c), 1e-3) << "scene renders (nearly) black: the comparison would be empty";
+  const double err = relative_l2(g, c);
+  std::printf("random scene %u: relative L2 %.3e (%s)\n", GetParam(), err, s.description.c_str());
+  EXPECT_LT(err, kTolerance);
+}
+
+INSTANTIATE_TEST_SUITE_P(Seeds, CudaVsCpuRandom, ::testing::Range(1u, 21u));
+
+// Masks are evaluated by the shared integrator on both backends: the random
+// scenes again with a two-volume mask (union / intersection / difference).
+class CudaVsCpuMasked : public ::testing::TestWithParam<std::uint32_t> {};
+
+TEST_P(CudaVsCpuMasked, RelativeL2Below1e2) {
+  VOLREN_REQUIRE_CUDA();
+  RandomScene s = random_scene(GetParam() + 100);
+  std::mt19937 rng(GetParam());
+  const Volume m1 = make_volume({17, 13, 11}, SampleType::float32, BlobField(rng, 3, false));
+  const Volume m2 = make_volume({9, 12, 7}, SampleType::uint8, BlobField(rng, 2, false));
+  const Mask a = Mask::threshold(m1, 0.3f), b = Mask::threshold(m2, 0.4f);
+  const Mask masks[3] = {a.unite(b), a.intersect(b), a.subtract(b)};
+  s.passes[0].masks.push_back({masks[GetParam() % 3], Factors{0.2f, 0.5f, 1.5f}});
+  Renderer gpu = cuda_renderer();
+  Renderer cpu = cpu_renderer();
+  const Image g = gpu.render(s.passes, s.camera, s.width, s.height);
+  const Image c = cpu.render(s.passes, s.camera, s.width, s.height);
+  EXPECT_TRUE(all_finite(g));
+  ASSERT_GT(l2_norm(c), 1e-3);
+  const double err = relative_l2(g, c);
+  std::printf("masked scene %u: relative L2 %.3e\n", GetParam(), err);
+  EXPECT_LT(err, kTolerance);
+}
+
+INSTANTIATE_TEST_SUITE_P(Seeds, CudaVsCpuMasked, ::testing::Range(1u, 7u));
+
+// The SPEC §13 scene on the phantom at a quarter of the paper's size.
+class CudaPhantom : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    PhantomOptions o;
+    o.dims = {200, 125, 125};
+    phantom_ = new Phantom(make_phantom(o));
+  }
+  static void TearDownTestSuite() {
+    delete phantom_;
+    phantom_ = nullptr;
+  }
+
+  static Pass channel(const Volume& v, Vec3 color) {
+    Pass p;
+    p.emission = v;
+    p.absorption = v;
+    p.reflection = Volume::constant(1.0f);
+    p.illumination = henyey_greenstein(64, 0.8f);
+    p.lights = {{{0.0f, 15.0f, -15.0f}, {1.0f, 1.0f, 1.0f}}};
+    p.opacity_threshold = 0.95f;
+    p.element_size = phantom_->element_size_um;
+    p.color = color;
+    return p;
+  }
+
+  static Camera camera(double extra_y_deg) {
+    Camera c;
+    c.focal_length = 3.0f;
+    c.distance = 6.0f;
+    c.rotate(90, 0, 0).rotate(-15, 15, 15).rotate(0, extra_y_deg, 0);
+    return c;
+  }
+
+  static Phantom* phantom_;
+};
+Phantom* CudaPhantom::phantom_ = nullptr;
+
+TEST_F(CudaPhantom, AnatomyMatchesCpu) {
+  VOLREN_REQUIRE_CUDA();
+  Renderer gpu = cuda_renderer();
+  Renderer cpu = cpu_renderer();
+  const Pass pass = channel(phantom_->anatomy, {1, 1, 1});
+  for (double angle : {0.0, 70.0, 200.0}) {
+    const Image g = gpu.render(pass, camera(angle), 200, 125);
+    const Image c = cpu.render(pass, camera(angle), 200, 125);
+    EXPECT_TRUE(all_finite(g));
+    ASSERT_GT(l2_norm(c), 1e-3);
+    const double err = relative_l2(g, c);
+    std::printf("phantom 200x125x125, angle %.0f: relative L2 %.3e\n", angle, err);
+    EXPECT_LT(err, kTolerance) << "angle " << angle;
+  }
+}
+
+TEST_F(CudaPhantom, TwoChannelSumMatchesCpu) {
+  VOLREN_REQUIRE_CUDA();
+  Renderer gpu = cuda_renderer();
+  Renderer cpu = cpu_renderer();
+  const std::vector<Pass> passes = {channel(phantom_->anatomy, {1, 1, 1}),
+                                    channel(phantom_->expression, {0.2f, 1.0f, 0.3f})};
+  const Image g = gpu.render(passes, camera(35.0), 200, 125);
+  const Image c = cpu.render(passes, camera(35.0), 200, 125);
+  EXPECT_TRUE(all_finite(g));
+  ASSERT_GT(l2_norm(c), 1e-3);
+  const double err = relative_l2(g, c);
+  std::printf("phantom two channels: relative L2 %.3e\n", err);
+  EXPECT_LT(err, kTolerance);
+}
+
+// Integer volumes are normalized-float textures: they render like the float
+// volume holding value/255. (Reading them as raw integers would be 255x off.)
+TEST(CudaSampleTypes, Uint8MatchesFloatOfSameValues) {
+  VOLREN_REQUIRE_CUDA();
+  std::mt19937 rng(7);
+  const Dims n{20, 17, 23};
+  const Volume u8 = make_volume(n, SampleType::uint8, BlobField(rng, 4, false));
+  std::vector<float> f(n.count());
+  const auto src = u8.view<std::uint8_t>();
+  for (std::size_t i = 0; i < f.size(); ++i) f[i] = src[i] / 255.0f;
+  const Volume f32 = Volume::from_vector(n, std::move(f));
+  Pass p;
+  p.absorption = p.emission = u8;
+  p.factors.absorption = 6.0f;
+  Pass q = p;
+  q.absorption = q.emission = f32;
+  Camera cam;
+  cam.rotate(20, 30, 0);
+  Renderer gpu = cuda_renderer();
+  const Image a = gpu.render(p, cam, 50, 40);
+  const Image b = gpu.render(q, cam, 50, 40);
+  ASSERT_GT(l2_norm(b), 1e-3);
+  EXPECT_LT(relative_l2(a, b), 1e-2);
+}
+
+}  // namespace
+}  // namespace volren::gpu_test
