@@ -70,6 +70,7 @@ struct Options {
   int cpu_frames = 3;
   int movie_frames = 240;
   bool quick = false;
+  float floor = 0.0f;  ///< raise every anatomy voxel to at least this (issue 7's background floor)
 };
 
 [[noreturn]] void usage(const char* why) {
@@ -79,7 +80,8 @@ struct Options {
                "  --frames N      timed frames per mode after 3 warm-up frames (default 40)\n"
                "  --cpu-frames N  CPU backend baseline frames (default 3; 0 = skip)\n"
                "  --size X Y Z    phantom dims (default 800 500 500); image is 800*X/800 wide\n"
-               "  --quick         200x125x125, 5 frames, 24-frame movie (a smoke test)\n",
+               "  --quick         200x125x125, 5 frames, 24-frame movie (a smoke test)\n"
+               "  --floor F       every anatomy voxel >= F (no exactly empty space left)\n",
                why);
   std::exit(2);
 }
@@ -111,6 +113,10 @@ Options parse(int argc, char** argv) {
       o.dims.z = static_cast<std::size_t>(parse_int(argv[++i], 8, 16384));
     } else if (a == "--quick") {
       o.quick = true;
+    } else if (a == "--floor") {
+      need(1);
+      o.floor = std::strtof(argv[++i], nullptr);
+      if (!(o.floor >= 0.0f && o.floor <= 1.0f)) usage("--floor must be in [0, 1]");
     } else {
       usage(("unknown argument " + std::string(a)).c_str());
     }
@@ -330,6 +336,10 @@ int run(const Options& o) {
   const Dims n = o.dims;
   const auto orig = phantom.anatomy.view<float>();
   std::vector<float> data(orig.begin(), orig.end());
+  if (o.floor > 0.0f) {
+    for (float& v : data) v = std::max(v, o.floor);
+    std::printf("background floor: every anatomy voxel >= %g\n", o.floor);
+  }
   Volume brain = Volume::borrow<float>(n, data.data(), data.size());
   const volren::Volume hg = volren::henyey_greenstein(64, 0.8f);
   auto channel = [&](const Volume& v, volren::Vec3 color) {
