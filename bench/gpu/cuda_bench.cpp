@@ -165,6 +165,19 @@ class FadeMask {
   }
   const volren::Box& box() const { return box_; }
 
+  /// The region as a uint8 volume (255 inside), for a Mask: the fade then
+  /// changes no volume data at all.
+  Volume region() const {
+    std::vector<std::uint8_t> v(n_.count(), 0);
+    for (std::size_t z = 0; z < box_.extent.z; ++z)
+      for (std::size_t y = 0; y < box_.extent.y; ++y) {
+        const auto [xa, xb] = rows_[y + box_.extent.y * z];
+        const std::size_t base = ((box_.origin.z + z) * n_.y + box_.origin.y + y) * n_.x;
+        for (std::size_t x = xa; x < xb; ++x) v[base + x] = 255;
+      }
+    return Volume::from_vector(n_, std::move(v));
+  }
+
   /// data = orig * factor inside the mask (threads over z).
   void apply(const float* orig, float* data, float factor) const {
     const unsigned threads = std::max(1u, std::thread::hardware_concurrency());
@@ -416,6 +429,20 @@ int run(const Options& o) {
   Image last_b, last_c;
   const ModeResult b = fade_mode("(b) fade, sub-box updates", true, last_b);
   const ModeResult c = fade_mode("(c) fade, full re-uploads", false, last_c);
+  // (d) the fade as a mask evaluated per sample (Pass::masks): factors change,
+  // volume data does not, so nothing is uploaded per frame.
+  std::memcpy(data.data(), orig.data(), brain.bytes());
+  brain.mark_changed();
+  const Volume region = mask.region();
+  ModeResult d{"(d) fade, mask factors", {}};
+  for (int i = 0; i < o.warmup + o.frames; ++i) {
+    const int f = fade_first + i % (fade_last - fade_first + 1);
+    std::vector<Pass> masked = anatomy;
+    masked[0].masks.push_back(
+        {volren::Mask::threshold(region, 0.5f), volren::Factors{fade_factor(f), fade_factor(f), 1.0f}});
+    FrameSample s = bench.render(masked, movie_camera(f, M), img);
+    if (i >= o.warmup) d.samples.push_back(s);
+  }
   const bool fade_identical = last_b.rgba == last_c.rgba;
   std::printf("fade: last sub-box frame and last full-upload frame identical: %s\n",
               fade_identical ? "yes" : "NO");
@@ -481,7 +508,7 @@ int run(const Options& o) {
               prop.name, dims_text(n).c_str(), bench.width(), bench.height());
   std::printf("%-28s %9s %9s %9s %9s %9s %9s %9s\n", "mode (median of frames)", "kernel", "upload",
               "readback", "GPU frame", "wall", "edit", "MB up");
-  for (const ModeResult* m : {static_cast<const ModeResult*>(&a), &b, &c}) {
+  for (const ModeResult* m : {static_cast<const ModeResult*>(&a), &b, &c, static_cast<const ModeResult*>(&d)}) {
     std::printf("%-28s %9.2f %9.2f %9.2f %9.2f %9.2f %9.2f %9.1f\n", m->name.c_str(),
                 m->med_gpu(&volren::detail::CudaFrameTimings::render_ms),
                 m->med_gpu(&volren::detail::CudaFrameTimings::upload_ms),
