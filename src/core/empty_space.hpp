@@ -67,7 +67,12 @@ struct SkipEmptySpace {
         const float te = (world - ray.origin[axis]) / d;
         t_exit = te < t_exit ? te : t_exit;
       }
-      if (grid.occupied[c[0] + grid.mx * (c[1] + grid.my * c[2])]) {
+#if defined(__CUDA_ARCH__)
+      const bool occupied = __ldg(grid.occupied + (c[0] + grid.mx * (c[1] + grid.my * c[2]))) != 0;
+#else
+      const bool occupied = grid.occupied[c[0] + grid.mx * (c[1] + grid.my * c[2])] != 0;
+#endif
+      if (occupied) {
         // Samples before t_exit are in this cell (up to rounding, which the
         // grid's dilation absorbs): no lookup needed for them.
         occupied_until = t_exit;

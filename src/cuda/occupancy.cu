@@ -9,9 +9,14 @@
 namespace volren::cuda {
 namespace {
 
+// Cells are larger than the host's (core::kCellVoxels): on the GPU a cell
+// crossing (a dependent load and the exit computation) costs more than the
+// texture fetches it saves for small cells. Any cell size is exact: the
+// iterator reads it from OccupancyGrid::cells_per_q.
+constexpr int kCell = 16;     // voxels per cell side on the GPU
 constexpr int kDilation = 2;  // voxels; as core::build_occupancy
-constexpr int kSub = core::kCellVoxels / kDilation;
-static_assert(core::kCellVoxels % kDilation == 0);
+constexpr int kSub = kCell / kDilation;
+static_assert(kCell % kDilation == 0);
 
 /// One thread per sub-cell of kDilation^3 voxels: is any voxel non-zero?
 __global__ void mark_sub_cells(cudaTextureObject_t voxels, int nx, int ny, int nz, int sx, int sy,
@@ -43,7 +48,7 @@ __global__ void dilate_cells(const std::uint8_t* sub, int sx, int sy, int sz, in
   cells[cx + static_cast<std::size_t>(mx) * (cy + static_cast<std::size_t>(my) * cz)] = any;
 }
 
-int cells_along(std::size_t n) { return static_cast<int>((n + core::kCellVoxels - 1) / core::kCellVoxels); }
+int cells_along(std::size_t n) { return static_cast<int>((n + kCell - 1) / kCell); }
 
 }  // namespace
 
@@ -118,9 +123,9 @@ core::OccupancyGrid DeviceOccupancy::grid() const {
   g.mx = mx_;
   g.my = my_;
   g.mz = mz_;
-  g.cells_per_q = {static_cast<float>(dims_.x) / core::kCellVoxels,
-                   static_cast<float>(dims_.y) / core::kCellVoxels,
-                   static_cast<float>(dims_.z) / core::kCellVoxels};
+  g.cells_per_q = {static_cast<float>(dims_.x) / kCell,
+                   static_cast<float>(dims_.y) / kCell,
+                   static_cast<float>(dims_.z) / kCell};
   return g;
 }
 
