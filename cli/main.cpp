@@ -1,7 +1,10 @@
 // `volren`: the command-line front end -- a thin layer over the C++ API.
 //
-//   volren render SCENE.json -o OUT.npy|OUT.png [--backend ...] [--threads N] [--device N] ...
-//   volren phantom OUTPREFIX [--size X Y Z] [--seed N]
+//   volren render SCENE.json -o OUT.npy|.png|.mp4|frames_%04d.png [--frames A:B] [--quiet] ...
+//                                              (cli/render_command.cpp)
+//   volren phantom OUTPREFIX|OUT.h5 [--size X Y Z] [--seed N]
+//   volren info FILE [--dataset NAME]          (cli/commands_io.cpp)
+//   volren lut OUT.h5|OUT.nrrd|OUT.raw [--size N] [--g G] [--convention original|physical]
 //
 // Exit codes: 0 success; 2 bad input (usage, invalid_argument, io); 1 anything else.
 #include <CLI/CLI.hpp>
@@ -10,6 +13,7 @@
 #include <cctype>
 #include <chrono>
 #include <cmath>
+#include <csignal>
 #include <cstdint>
 #include <exception>
 #include <filesystem>
@@ -20,8 +24,11 @@
 #include <string>
 #include <vector>
 
+#include "commands_io.hpp"
+#include "render_command.hpp"
 #include "volren/error.hpp"
 #include "volren/io.hpp"
+#include "volren/limits.hpp"
 #include "volren/phantom.hpp"
 #include "volren/renderer.hpp"
 #include "volren/scene.hpp"
@@ -32,95 +39,6 @@ namespace {
 
 constexpr int kExitBadInput = 2;
 constexpr int kExitFailure = 1;
-constexpr int kIntMax = std::numeric_limits<int>::max();
-
-enum class OutputFormat { npy, png };
-
-OutputFormat output_format(const fs::path& out) {
-  std::string ext = out.extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(),
-                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-  if (ext == ".npy") return OutputFormat::npy;
-  if (ext == ".png") return OutputFormat::png;
-  throw volren::Error(volren::ErrorCategory::invalid_argument, "--output",
-                      "unsupported extension \"" + out.extension().string() + "\" of " +
-                          out.string() + "; expected .npy (float32 H x W x 4) or .png");
-}
-
-void print_warnings(volren::Renderer& renderer) {
-  for (const volren::Warning& w : renderer.take_warnings()) {
-    std::cerr << "volren: warning: " << w.message << "\n";
-  }
-}
-
-struct RenderArgs {
-  std::string scene;
-  std::string output;
-  std::string backend;
-  int threads = 0;
-  int device = 0;
-  std::optional<int> width;
-  std::optional<int> height;
-  bool verbose = false;
-};
-
-int run_render(const RenderArgs& args) {
-  const fs::path out = args.output;
-  // Checked before the (possibly long) render; the writer still reports anything else.
-  const OutputFormat format = output_format(out);
-  const fs::path out_dir = out.parent_path();
-  std::error_code ec;
-  if (!out_dir.empty() && !fs::is_directory(out_dir, ec)) {
-    throw volren::Error(volren::ErrorCategory::io, out.string(),
-                        "cannot write: directory " + out_dir.string() + " does not exist");
-  }
-
-  volren::Scene scene;
-  try {
-    scene = volren::load_scene(args.scene);
-  } catch (const volren::Error& e) {
-    // Name the file as well as the key path inside it (unless the file itself is the problem).
-    if (e.argument() == args.scene) throw;
-    throw volren::Error(e.category(), args.scene, e.what());
-  }
-  if (args.width) scene.width = *args.width;
-  if (args.height) scene.height = *args.height;
-
-  volren::RendererOptions options;
-  options.backend =
-      args.backend.empty() ? scene.backend : volren::parse_backend(args.backend, "--backend");
-  options.threads = args.threads;
-  options.device = args.device;
-  volren::Renderer renderer(options);
-
-  volren::Image image;
-  const auto start = std::chrono::steady_clock::now();
-  try {
-    image = renderer.render(scene.passes, scene.camera, scene.width, scene.height);
-  } catch (...) {
-    print_warnings(renderer);
-    throw;
-  }
-  const double seconds =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  print_warnings(renderer);
-
-  if (format == OutputFormat::npy) {
-    volren::write_npy(out, image);
-  } else {
-    volren::write_png(out, image, 8);
-  }
-
-  if (args.verbose) {
-    std::cerr << "volren: backend " << volren::to_string(renderer.backend()) << " on "
-              << renderer.device_name() << "\n"
-              << "volren: image " << scene.width << "x" << scene.height << ", "
-              << scene.passes.size() << (scene.passes.size() == 1 ? " pass" : " passes") << "\n"
-              << "volren: render time " << seconds << " s\n"
-              << "volren: wrote " << out.string() << "\n";
-  }
-  return 0;
-}
 
 struct PhantomArgs {
   std::string prefix;
@@ -278,34 +196,15 @@ int run(int argc, char** argv) {
   app.set_version_flag("--version", std::string("volren ") + VOLREN_VERSION);
   app.require_subcommand(1);
 
-  RenderArgs render;
-  CLI::App* render_cmd = app.add_subcommand("render", "Render a JSON scene file (SPEC §14)");
-  render_cmd->add_option("scene", render.scene, "Scene file (JSON)")->required();
-  render_cmd
-      ->add_option("-o,--output", render.output,
-                   "Output image: .npy (float32 H x W x 4, RGBA, linear) or .png (8-bit RGB, "
-                   "normalized)")
-      ->required();
-  render_cmd
-      ->add_option("--backend", render.backend, "auto | cpu | cuda; overrides the scene's backend")
-      ->check(CLI::IsMember({"auto", "cpu", "cuda"}));
-  render_cmd
-      ->add_option("--threads", render.threads, "CPU worker threads (0 = all hardware threads)")
-      ->check(CLI::Range(0, kIntMax));
-  render_cmd->add_option("--device", render.device, "CUDA device ordinal")
-      ->check(CLI::Range(0, kIntMax));
-  render_cmd->add_option("--width", render.width, "Image width in pixels (overrides the scene)")
-      ->check(CLI::Range(1, kIntMax));
-  render_cmd->add_option("--height", render.height, "Image height in pixels (overrides the scene)")
-      ->check(CLI::Range(1, kIntMax));
-  render_cmd->add_flag("-v,--verbose", render.verbose,
-                       "Print backend, device, image size and render time to stderr");
+  const volren_cli::RenderCommand render_command(app);  // cli/render_command.cpp
 
   PhantomArgs phantom;
   CLI::App* phantom_cmd =
       app.add_subcommand("phantom",
                          "Write the case-study phantom (SPEC §13): OUTPREFIX_anatomy.raw, "
-                         "OUTPREFIX_expression.raw (float32, little endian) and OUTPREFIX.json");
+                         "OUTPREFIX_expression.raw (float32, little endian) and OUTPREFIX.json; "
+                         "or, when OUTPREFIX ends in .h5, one HDF5 file with the datasets "
+                         "/anatomy/average_brain and /expression/3A10");
   phantom_cmd->add_option("outprefix", phantom.prefix, "Output path prefix")->required();
   phantom_cmd->add_option("--size", phantom.size, "Volume dims X Y Z")
       ->expected(3)
@@ -313,6 +212,16 @@ int run(int argc, char** argv) {
       ->capture_default_str();
   phantom_cmd->add_option("--seed", phantom.seed, "Layout seed")->capture_default_str();
   phantom_cmd->add_flag("-v,--verbose", phantom.verbose, "Print what was written to stderr");
+
+  const volren_cli::IoCommands io_commands(app);  // info, lut
+
+  // Every subcommand allocates volumes or images: all take the host-memory limit.
+  std::string max_memory;
+  for (CLI::App* sub : app.get_subcommands([](CLI::App*) { return true; })) {
+    sub->add_option("--max-memory", max_memory,
+                    "Host memory volren may use for volumes and images, e.g. 8G or 512M "
+                    "(default: VOLREN_MAX_MEMORY, else the physical memory)");
+  }
 
   try {
     app.parse(argc, argv);
@@ -323,13 +232,26 @@ int run(int argc, char** argv) {
     return kExitBadInput;
   }
 
-  if (app.got_subcommand(render_cmd)) return run_render(render);
+  if (!max_memory.empty()) {
+    volren::set_max_host_bytes(volren::parse_byte_size(max_memory, "--max-memory"));
+  }
+  if (render_command.selected()) return render_command.run();
+  if (io_commands.selected()) return io_commands.run();
+  if (volren_cli::is_hdf5_path(phantom.prefix)) {
+    return volren_cli::run_phantom_hdf5(phantom.prefix, phantom.size, phantom.seed,
+                                        phantom.verbose);
+  }
   return run_phantom(phantom);
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
+#if defined(SIGXFSZ)
+  // Past a file size limit (ulimit -f) a write then fails with EFBIG and the writer reports it
+  // naming the file, instead of the signal killing the process mid-write.
+  std::signal(SIGXFSZ, SIG_IGN);
+#endif
   try {
     return run(argc, argv);
   } catch (const volren::Error& e) {

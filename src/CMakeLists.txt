@@ -4,6 +4,7 @@ add_library(volren STATIC
   core/error.cpp
   core/illumination.cpp
   core/image_ops.cpp
+  core/limits.cpp
   core/mask.cpp
   core/math.cpp
   core/occupancy.cpp
@@ -18,6 +19,11 @@ add_library(volren STATIC
   io/png.cpp
   io/raw.cpp
   io/scene.cpp
+  io/hdf5.cpp
+  io/tiff.cpp
+  io/nrrd.cpp
+  io/nifti.cpp
+  io/volume_sources.cpp
 )
 add_library(volren::volren ALIAS volren)
 target_include_directories(volren
@@ -25,6 +31,83 @@ target_include_directories(volren
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_options(volren PRIVATE $<$<COMPILE_LANGUAGE:CXX>:${VOLREN_WARNINGS}>)
 target_link_libraries(volren PUBLIC Threads::Threads PRIVATE nlohmann_json::nlohmann_json PNG::PNG)
+
+# Volume file formats (docs/formats.md). Each is built when its Debian -dev package is found;
+# scripts/install-deps installs all four. Without one, its readers and writers throw
+# Error(unsupported) and its tests skip. PUBLIC so the tests can write files through the
+# formats' own C APIs. -DVOLREN_REQUIRE_FORMATS=ON makes a missing library a configure error.
+option(VOLREN_REQUIRE_FORMATS "Fail configuration when a volume format library is missing" OFF)
+set(_volren_formats_missing "")
+# FindHDF5 needs the C language enabled and Debian's NIfTI CMake package names files it does not
+# ship, so these two are found by header and library as well.
+find_path(VOLREN_HDF5_INCLUDE_DIR hdf5.h PATH_SUFFIXES hdf5/serial)
+find_library(VOLREN_HDF5_LIBRARY NAMES hdf5_serial hdf5 PATH_SUFFIXES hdf5/serial)
+if(VOLREN_HDF5_INCLUDE_DIR AND VOLREN_HDF5_LIBRARY)
+  target_include_directories(volren SYSTEM PUBLIC ${VOLREN_HDF5_INCLUDE_DIR})
+  target_link_libraries(volren PUBLIC ${VOLREN_HDF5_LIBRARY})
+  target_compile_definitions(volren PUBLIC VOLREN_HAVE_HDF5=1)
+else()
+  list(APPEND _volren_formats_missing "HDF5 (libhdf5-dev)")
+endif()
+find_package(TIFF QUIET)
+if(TIFF_FOUND)
+  target_link_libraries(volren PUBLIC TIFF::TIFF)
+  target_compile_definitions(volren PUBLIC VOLREN_HAVE_TIFF=1)
+else()
+  list(APPEND _volren_formats_missing "TIFF (libtiff-dev)")
+endif()
+# teem's own CMake package points at its build tree, so find the header and library directly.
+find_path(VOLREN_TEEM_INCLUDE_DIR teem/nrrd.h)
+find_library(VOLREN_TEEM_LIBRARY teem)
+if(VOLREN_TEEM_INCLUDE_DIR AND VOLREN_TEEM_LIBRARY)
+  target_include_directories(volren SYSTEM PUBLIC ${VOLREN_TEEM_INCLUDE_DIR})
+  target_link_libraries(volren PUBLIC ${VOLREN_TEEM_LIBRARY})
+  target_compile_definitions(volren PUBLIC VOLREN_HAVE_NRRD=1)
+else()
+  list(APPEND _volren_formats_missing "NRRD (libteem-dev)")
+endif()
+find_path(VOLREN_NIFTI_INCLUDE_DIR nifti2_io.h PATH_SUFFIXES nifti)
+find_library(VOLREN_NIFTI_LIBRARY nifti2)
+find_library(VOLREN_ZNZ_LIBRARY znz)
+find_package(ZLIB QUIET)
+if(VOLREN_NIFTI_INCLUDE_DIR AND VOLREN_NIFTI_LIBRARY AND VOLREN_ZNZ_LIBRARY AND ZLIB_FOUND)
+  target_include_directories(volren SYSTEM PUBLIC ${VOLREN_NIFTI_INCLUDE_DIR})
+  target_link_libraries(volren PUBLIC ${VOLREN_NIFTI_LIBRARY} ${VOLREN_ZNZ_LIBRARY} ZLIB::ZLIB)
+  target_compile_definitions(volren PUBLIC VOLREN_HAVE_NIFTI=1)
+else()
+  list(APPEND _volren_formats_missing "NIfTI (libnifti2-dev)")
+endif()
+if(_volren_formats_missing)
+  string(REPLACE ";" ", " _volren_missing_text "${_volren_formats_missing}")
+  if(VOLREN_REQUIRE_FORMATS)
+    message(FATAL_ERROR "volren: volume format libraries not found: ${_volren_missing_text}")
+  endif()
+  message(STATUS "volren: building without ${_volren_missing_text} (see docs/formats.md)")
+else()
+  message(STATUS "volren: volume formats HDF5, TIFF, NRRD, NIfTI enabled")
+endif()
+
+# Stereo, animation and movies (docs/stereo.md, docs/animation.md). MP4 output needs libav
+# (libavcodec-dev, libavformat-dev, libavutil-dev, libswscale-dev; scripts/install-deps); without
+# it MovieWriter throws Error(unsupported) for .mp4, PNG sequences still work and the MP4 tests
+# skip. -DVOLREN_REQUIRE_MOVIES=ON makes a missing libav a configure error.
+target_sources(volren PRIVATE core/animation.cpp core/stereo.cpp io/movie.cpp
+  io/scene_animation.cpp)
+option(VOLREN_REQUIRE_MOVIES "Fail configuration when libav (MP4 output) is missing" OFF)
+find_package(PkgConfig QUIET)
+if(PKG_CONFIG_FOUND)
+  pkg_check_modules(VOLREN_LIBAV QUIET IMPORTED_TARGET libavcodec libavformat libavutil libswscale)
+endif()
+if(VOLREN_LIBAV_FOUND)
+  # PUBLIC so the tests can decode movies through libavformat themselves.
+  target_link_libraries(volren PUBLIC PkgConfig::VOLREN_LIBAV)
+  target_compile_definitions(volren PUBLIC VOLREN_HAVE_LIBAV=1)
+  message(STATUS "volren: MP4 output enabled (libavcodec ${VOLREN_LIBAV_libavcodec_VERSION})")
+elseif(VOLREN_REQUIRE_MOVIES)
+  message(FATAL_ERROR "volren: libav (libavcodec libavformat libavutil libswscale) not found")
+else()
+  message(STATUS "volren: building without MP4 output (libav not found; see docs/animation.md)")
+endif()
 
 if(VOLREN_CUDA)
   # CMake < 3.26 does not know nvcc's C++20 flag ("CUDA20 ... not supported");

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <string>
 
 #include "volren/error.hpp"
@@ -38,6 +39,13 @@ namespace {
 
 [[noreturn]] void fail(const std::string& argument, const std::string& rule) {
   throw Error(ErrorCategory::invalid_argument, argument, rule);
+}
+
+// Shortest round-trip-ish form for values of any magnitude (to_string prints 1e-35 as 0.000000).
+std::string num(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.6g", v);
+  return buf;
 }
 
 std::string str(float v) {
@@ -191,8 +199,28 @@ PreparedScene prepare_scene(std::span<const Pass> passes, const Camera& camera, 
                      1.0f / static_cast<float>(n.z)};
     p.grad_dq = {p.grad_offset.x / (2.0f * p.box_half.x), p.grad_offset.y / (2.0f * p.box_half.y),
                  p.grad_offset.z / (2.0f * p.box_half.z)};
+    // Extreme spacing ratios give a box that is flat (b -> 0), infinite or NaN in float, where
+    // box coordinates become NaN (found by fuzz_scene).
+    for (float b : {p.box_half.y, p.box_half.z}) {
+      if (!(b >= 1e-30f && b <= 1e30f)) {
+        fail(at + ".element_size", "gives a box of half-extents (1, " + num(p.box_half.y) + ", " +
+                                       num(p.box_half.z) +
+                                       "); the ratios of s*n between axes must lie in [1e-30, 1e30]");
+      }
+    }
     p.color = pass.color;
     p.step = pass.step ? *pass.step : default_step(n);
+    // The longest segment inside the box is its diagonal 2|b| (found by fuzz_scene: a step of
+    // 1e-30 overflowed the integrator's int sample count; small steps took hours).
+    const double diagonal = 2.0 * std::sqrt(double(p.box_half.x) * p.box_half.x +
+                                            double(p.box_half.y) * p.box_half.y +
+                                            double(p.box_half.z) * p.box_half.z);
+    if (diagonal / p.step > core::kMaxSamplesPerRay - 1) {
+      fail(at + ".step", std::string(pass.step ? "" : "the default ") + "step " + num(p.step) +
+                             " gives " + num(diagonal / p.step) +
+                             " samples along the box diagonal " + num(diagonal) + "; at most " +
+                             std::to_string(core::kMaxSamplesPerRay) + " are allowed");
+    }
     p.tau = pass.opacity_threshold;
     p.f_e = pass.factors.emission;
     p.f_a = pass.factors.absorption;

@@ -9,6 +9,7 @@
 #include "backend.hpp"
 #include "prepare.hpp"
 #include "volren/error.hpp"
+#include "volren/limits.hpp"
 
 namespace volren {
 
@@ -97,6 +98,8 @@ void Renderer::render_into(std::span<const Pass> passes, const Camera& camera, i
       [this](Warning w) { warn(std::move(w)); });
   if (out.width != width || out.height != height ||
       out.rgba.size() != static_cast<std::size_t>(width) * height * 4) {
+    check_host_allocation(static_cast<std::size_t>(width) * static_cast<std::size_t>(height),
+                          4 * sizeof(float), "width x height");
     out = Image(width, height);
   }
   impl_->render(scene, out);

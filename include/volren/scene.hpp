@@ -8,13 +8,16 @@
 
 #include <filesystem>
 #include <map>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
 
+#include "volren/animation.hpp"
 #include "volren/camera.hpp"
 #include "volren/pass.hpp"
 #include "volren/renderer.hpp"
+#include "volren/stereo.hpp"
 #include "volren/volume.hpp"
 
 namespace volren {
@@ -28,6 +31,17 @@ struct Scene {
   /// Every volume the file declares, by name. A name used in several roles or passes is one
   /// Volume object (E = A is uploaded once).
   std::map<std::string, Volume> volumes;
+  /// Notes from loading volumes (e.g. samples converted to float32); front ends print them.
+  std::vector<std::string> warnings;
+  /// "masks": named mask expressions; passes use them through their "mask" key.
+  std::map<std::string, Mask> masks;
+  /// "stereo": every image is a stereo image (SPEC §8; docs/stereo.md).
+  std::optional<StereoOptions> stereo;
+  /// "animation": frame count, per-frame rotation, keyframes (docs/animation.md).
+  std::optional<Animation> animation;
+  /// "output": normalization, sqrt/gamma, complement, movie fps, PNG frames (docs/animation.md).
+  /// Without the key: normalize "image", or "sequence" for an animated scene.
+  OutputOptions output;
 };
 
 /// Reads and parses a scene file; relative paths resolve against its directory.

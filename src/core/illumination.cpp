@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "volren/error.hpp"
+#include "volren/limits.hpp"
 
 namespace volren {
 
@@ -33,6 +34,8 @@ template <class CosTheta>
 Volume make_table(int n, float g, CosTheta cos_theta) {
   validate_table_args(n, g);
   const auto un = static_cast<std::size_t>(n);
+  // n^3 overflows size_t for n > 2642245, so the product is checked in two steps.
+  check_host_allocation(un * un, un * sizeof(float), "n");
   std::vector<float> data(un * un * un);
   for (int c = 0; c < n; ++c) {
     for (int a = 0; a < n; ++a) {

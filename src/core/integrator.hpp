@@ -139,7 +139,9 @@ VOLREN_HD_INLINE Rgba integrate_ray(const PassParams& P, const Sampler& S, const
   if (!clip_to_box(ray, P.box_half, t0, t1)) return acc;
   const float dt = P.step;
   // Sample count: t_k = t0 + k*Delta <= t1.
-  const int count = static_cast<int>(floorf((t1 - t0) / dt)) + 1;
+  const float last = floorf((t1 - t0) / dt);  // NaN fails the test below as well
+  const int count = last < static_cast<float>(kMaxSamplesPerRay - 1) ? static_cast<int>(last) + 1
+                                                                      : kMaxSamplesPerRay;
   for (int k = 0; k < count; ++k) {
     k = iter.next(k, ray, t0, dt, count);
     if (k >= count) break;

@@ -36,6 +36,11 @@ struct MaskParams {
   float f_e, f_a, f_r;              ///< factors applied inside the mask
 };
 
+/// Most samples one ray may take (SPEC §4 t_k, k < this). prepare_scene rejects steps that would
+/// need more along the box diagonal; the integrator clamps to it, so its int sample index can
+/// never overflow (float rounding far from the box can inflate t1 - t0).
+constexpr int kMaxSamplesPerRay = 1 << 24;
+
 /// SPEC §2-6 parameters of one pass. Light list lives in memory the backend
 /// owns (host array for the CPU, device buffer for CUDA).
 struct PassParams {

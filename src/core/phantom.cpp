@@ -31,6 +31,7 @@
 #include <vector>
 
 #include "volren/error.hpp"
+#include "volren/limits.hpp"
 
 namespace volren {
 
@@ -313,6 +314,8 @@ Phantom make_phantom(const PhantomOptions& options) {
   const std::vector<Primitive> nuclei = make_nuclei(g, rng);
   const std::vector<Primitive> structure = make_structure(g, rng);
 
+  // Before the layout work, so an absurd size fails at once.
+  check_host_allocation(count, 2 * sizeof(float), "dims");
   std::vector<float> anatomy, expression;
   try {
     anatomy.assign(count, 0.0f);

@@ -1,6 +1,7 @@
 // Volume handles: storage, identity/version, change records and value statistics.
 #include "volren/volume.hpp"
 
+#include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <cstring>
@@ -8,9 +9,11 @@
 #include <limits>
 #include <mutex>
 #include <string>
+#include <thread>
 #include <type_traits>
 
 #include "volren/error.hpp"
+#include "volren/limits.hpp"
 
 namespace volren {
 
@@ -110,7 +113,16 @@ struct VolumeState {
   void adopt(std::vector<T>&& v) {
     storage<T>() = std::move(v);
     owned = storage<T>().data();
+    // Counted against the host-memory limit while this state lives (volren/limits.hpp).
+    remove_host_bytes(counted_bytes);
+    counted_bytes = storage<T>().size() * sizeof(T);
+    add_host_bytes(counted_bytes);
   }
+  std::size_t counted_bytes = 0;
+  VolumeState() = default;
+  VolumeState(const VolumeState&) = delete;
+  VolumeState& operator=(const VolumeState&) = delete;
+  ~VolumeState() { remove_host_bytes(counted_bytes); }
 
   void record_change(const Box& box) {
     std::lock_guard lock(mutex);
@@ -154,6 +166,7 @@ std::shared_ptr<detail::VolumeState> make_state(Dims dims, SampleType type) {
 
 Volume Volume::zeros(Dims dims, SampleType type) {
   validate_dims(dims);
+  check_host_allocation(dims.count(), bytes_per_sample(type), "dims");
   auto s = make_state(dims, type);
   switch (type) {
     case SampleType::float32: s->adopt(std::vector<float>(s->count, 0.0f)); break;
@@ -294,7 +307,29 @@ VoxelStats Volume::stats() const {
     if (changed) region = *changed;
   }
   if (state_->type == SampleType::float32) {
-    count_voxels(static_cast<const float*>(state_->data()), d, region, st);
+    // Large regions (an 800 MB volume after every edit) are split into z slabs
+    // over the hardware threads; the counts are sums, so the split is invisible.
+    const float* data = static_cast<const float*>(state_->data());
+    const std::size_t voxels = region.extent.x * region.extent.y * region.extent.z;
+    const unsigned hw = std::max(1u, std::thread::hardware_concurrency());
+    const std::size_t slabs = voxels < (std::size_t{1} << 23) ? 1 : std::min<std::size_t>(hw, region.extent.z);
+    std::vector<VoxelStats> parts(slabs);
+    std::vector<std::thread> workers;
+    for (std::size_t t = 0; t < slabs; ++t) {
+      Box part = region;
+      part.origin.z = region.origin.z + region.extent.z * t / slabs;
+      part.extent.z = region.origin.z + region.extent.z * (t + 1) / slabs - part.origin.z;
+      if (t + 1 == slabs) {
+        count_voxels(data, d, part, parts[t]);
+      } else {
+        workers.emplace_back([&, part, t] { count_voxels(data, d, part, parts[t]); });
+      }
+    }
+    for (auto& w : workers) w.join();
+    for (const VoxelStats& p : parts) {
+      st.nonfinite += p.nonfinite;
+      st.negative += p.negative;
+    }
   }  // integer samples are always finite and >= 0
   state_->stats = st;
   state_->stats_version = v;
@@ -302,6 +337,7 @@ VoxelStats Volume::stats() const {
 }
 
 Volume Volume::clone() const {
+  check_host_allocation(bytes(), "volume");
   auto s = make_state(state_->dims, state_->type);
   auto copy = [&]<class T>(const T*) {
     const T* src = static_cast<const T*>(state_->data());

@@ -18,6 +18,7 @@
 #include "volren/error.hpp"
 #include "volren/image_ops.hpp"
 #include "volren/io.hpp"
+#include "volren/limits.hpp"
 
 namespace volren {
 
@@ -236,6 +237,11 @@ Image read_npy(const fs::path& path) {
   if (h < 1 || w < 1 || h > max_extent || w > max_extent) {
     bad_npy(path, "height and width must be in [1, " + std::to_string(max_extent) + "]");
   }
+  // h, w < 2^31, so h*w fits, but h*w*16 can wrap (h = w = 2^30 gives 0 bytes).
+  if (h * w > std::numeric_limits<std::uint64_t>::max() / (4 * sizeof(float))) {
+    bad_npy(path, "shape (" + std::to_string(h) + ", " + std::to_string(w) +
+                      ", 4) has more bytes than 64 bits can count");
+  }
   const std::uint64_t data_bytes = h * w * 4 * sizeof(float);
   if (file_size - preamble - header_len != data_bytes) {
     bad_npy(path, "file has " + std::to_string(file_size - preamble - header_len) +
@@ -243,6 +249,7 @@ Image read_npy(const fs::path& path) {
                       ", 4) needs " + std::to_string(data_bytes));
   }
 
+  check_host_allocation(data_bytes, path.string());
   Image image(static_cast<int>(w), static_cast<int>(h));
   read_exact(image.rgba.data(), data_bytes);
   if constexpr (std::endian::native != std::endian::little) {

@@ -10,6 +10,7 @@
 #include "io/atomic_file.hpp"
 #include "volren/error.hpp"
 #include "volren/io.hpp"
+#include "volren/limits.hpp"
 
 namespace volren {
 
@@ -67,6 +68,7 @@ Volume read_raw(const fs::path& path, Dims dims, SampleType type, Endian endian)
                 "file has " + std::to_string(actual) + " bytes, but dims " + dims_text(dims) +
                     " of " + to_string(type) + " need " + std::to_string(expected) + " bytes");
   }
+  check_host_allocation(expected, path.string());
 
   errno = 0;
   std::FILE* f = std::fopen(path.string().c_str(), "rb");

@@ -19,7 +19,10 @@
 #include <utility>
 #include <vector>
 
+#include "io/scene_animation.hpp"
+#include "io/volume_sources.hpp"
 #include "volren/error.hpp"
+#include "volren/formats.hpp"
 #include "volren/illumination.hpp"
 #include "volren/io.hpp"
 #include "volren/phantom.hpp"
@@ -215,7 +218,8 @@ class VolumeBuilder {
   Volume build(const std::string& name, const json& j) {
     const std::string path = member("volumes", name);
     object_at(j, path);
-    static constexpr std::string_view kinds[] = {"raw", "constant", "henyey_greenstein", "phantom"};
+    static constexpr std::string_view kinds[] = {
+        "raw", "constant", "henyey_greenstein", "phantom", "hdf5", "tiff", "nrrd", "nifti"};
     std::string_view kind;
     int found = 0;
     for (std::string_view k : kinds) {
@@ -226,9 +230,16 @@ class VolumeBuilder {
     }
     if (found != 1) {
       fail(path, std::string(found == 0 ? "names no volume source" : "names several sources") +
-                     "; expected exactly one of: raw, constant, henyey_greenstein, phantom");
+                     "; expected exactly one of: raw, constant, henyey_greenstein, phantom, "
+                     "hdf5, tiff, nrrd, nifti");
     }
     if (kind == "raw") return raw(path, j);
+    if (io_detail::is_file_volume_kind(kind)) {
+      LoadedVolume loaded = io_detail::load_file_volume(j, path, base_dir_);
+      file_spacing_[name] = loaded.spacing;
+      warnings_.insert(warnings_.end(), loaded.warnings.begin(), loaded.warnings.end());
+      return loaded.volume;
+    }
     if (kind == "constant") {
       check_keys(j, path, {"constant"}, "for a constant volume");
       const float v = finite_float(j["constant"], member(path, "constant"));
@@ -309,6 +320,18 @@ class VolumeBuilder {
 
   fs::path base_dir_;
   std::map<PhantomKey, Phantom> phantoms_;
+
+ public:
+  /// The spacing recorded by the file of a file-format volume (hdf5, tiff, nrrd, nifti).
+  const Vec3* file_spacing(const std::string& name) const {
+    const auto it = file_spacing_.find(name);
+    return it == file_spacing_.end() ? nullptr : &it->second;
+  }
+  std::vector<std::string>& warnings() { return warnings_; }
+
+ private:
+  std::map<std::string, Vec3> file_spacing_;
+  std::vector<std::string> warnings_;
 };
 
 const Volume& volume_ref(const json& j, const std::string& path,
@@ -326,11 +349,11 @@ const Volume& volume_ref(const json& j, const std::string& path,
 
 Pass parse_pass(const json& j, const std::string& path,
                 const std::map<std::string, Volume>& volumes,
-                const std::vector<Light>& scene_lights) {
+                const std::vector<Light>& scene_lights, const std::map<std::string, Mask>& masks) {
   object_at(j, path);
   check_keys(j, path,
              {"emission", "absorption", "reflection", "illumination", "factors", "color",
-              "opacity_threshold", "element_size", "gradient", "step", "lights"});
+              "opacity_threshold", "element_size", "gradient", "step", "lights", "mask"});
   Pass pass;
   pass.emission = volume_ref(require(j, path, "emission"), member(path, "emission"), volumes);
   pass.absorption = volume_ref(require(j, path, "absorption"), member(path, "absorption"), volumes);
@@ -392,6 +415,9 @@ Pass parse_pass(const json& j, const std::string& path,
   if (const json* v = find(j, "step")) pass.step = positive_float(*v, member(path, "step"));
   pass.lights = scene_lights;
   if (const json* v = find(j, "lights")) pass.lights = parse_lights(*v, member(path, "lights"));
+  if (const json* v = find(j, "mask")) {
+    pass.masks.push_back(scene_detail::parse_pass_mask(*v, member(path, "mask"), masks, volumes));
+  }
   return pass;
 }
 
@@ -455,7 +481,8 @@ Scene parse_scene(std::string_view json_text, const fs::path& base_dir) {
   json root;
   try {
     root = json::parse(json_text.begin(), json_text.end(), DuplicateKeyCheck{});
-  } catch (const json::parse_error& e) {
+  } catch (const json::exception& e) {
+    // parse_error, and out_of_range for numbers beyond double ("1e400"; found by fuzz_scene).
     // Drop nlohmann's "[json.exception.parse_error.101] " prefix; keep line and column.
     std::string what = e.what();
     if (const auto close = what.find("] ");
@@ -466,7 +493,10 @@ Scene parse_scene(std::string_view json_text, const fs::path& base_dir) {
   }
 
   object_at(root, "scene");
-  check_keys(root, "", {"image", "backend", "camera", "lights", "volumes", "passes"});
+  // "masks", "stereo", "animation", "output", "variants": src/io/scene_animation.cpp.
+  check_keys(root, "",
+             {"image", "backend", "camera", "lights", "volumes", "passes", "masks", "stereo",
+              "animation", "output", "variants"});
   Scene scene;
 
   const json& image = object_at(require(root, "", "image"), "image");
@@ -492,11 +522,25 @@ Scene parse_scene(std::string_view json_text, const fs::path& base_dir) {
     scene.volumes.emplace(item.key(), builder.build(item.key(), item.value()));
   }
 
+  if (const json* v = find(root, "masks")) {
+    scene.masks = scene_detail::parse_masks(*v, scene.volumes);
+  }
+
   const json& passes = array_at(require(root, "", "passes"), "passes");
   if (passes.empty()) fail("passes", "needs at least one pass");
   for (std::size_t i = 0; i < passes.size(); ++i) {
-    scene.passes.push_back(parse_pass(passes[i], element("passes", i), scene.volumes, lights));
+    scene.passes.push_back(
+        parse_pass(passes[i], element("passes", i), scene.volumes, lights, scene.masks));
+    // Spacing is a pass property (SPEC §14), but files record it per volume: a pass that gives
+    // no element_size takes its emission volume's file spacing.
+    if (!passes[i].contains("element_size")) {
+      if (const Vec3* s = builder.file_spacing(passes[i]["emission"].get<std::string>())) {
+        scene.passes.back().element_size = *s;
+      }
+    }
   }
+  scene.warnings = std::move(builder.warnings());
+  scene_detail::parse_scene_extensions(root, scene);
   return scene;
 }
 

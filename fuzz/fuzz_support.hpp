@@ -1,0 +1,68 @@
+// Shared by the libFuzzer targets: a per-process scratch directory for inputs that readers
+// must see as files, and the resource settings every target runs under.
+//
+// Any exception other than volren::Error escaping a target is a bug (the library's only
+// error type), so targets catch volren::Error alone and let libFuzzer report the rest.
+#pragma once
+
+#include <unistd.h>
+
+#include <cstddef>
+#include <cstdint>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <string_view>
+#include <system_error>
+
+#include "volren/limits.hpp"
+
+namespace volren::fuzz {
+
+/// Host-memory limit for fuzzing: a header claiming a large size must be rejected by the
+/// library's limit check, not reach the allocator (libFuzzer's -malloc_limit_mb would then
+/// report it as a crash) -- and small volumes keep executions fast.
+inline constexpr std::size_t kMaxHostBytes = std::size_t{16} << 20;
+
+/// A directory unique to this process, created on first use and removed at exit.
+inline const std::filesystem::path& scratch_dir() {
+  static const std::filesystem::path dir = [] {
+    const char* tmp = std::getenv("TMPDIR");
+    std::filesystem::path d = std::filesystem::path(tmp != nullptr && *tmp ? tmp : "/tmp") /
+                              ("volren_fuzz_" + std::to_string(::getpid()));
+    std::filesystem::create_directories(d);
+    std::atexit([] {
+      std::error_code ignored;
+      std::filesystem::remove_all(scratch_dir(), ignored);
+    });
+    return d;
+  }();
+  return dir;
+}
+
+/// Writes `size` bytes to `name` in the scratch directory (replacing it) and returns the path.
+inline std::filesystem::path write_file(std::string_view name, const void* data,
+                                        std::size_t size) {
+  const std::filesystem::path p = scratch_dir() / name;
+  std::ofstream out(p, std::ios::binary | std::ios::trunc);
+  out.write(static_cast<const char*>(data), static_cast<std::streamsize>(size));
+  out.close();
+  if (!out) std::abort();  // the harness itself failed: not a finding about volren
+  return p;
+}
+
+/// Settings every target applies in LLVMFuzzerInitialize.
+inline void initialize() {
+  set_max_host_bytes(kMaxHostBytes);
+  (void)scratch_dir();
+}
+
+/// Aborts with a message: an invariant that must hold for every input failed.
+[[noreturn]] inline void invariant_failed(const char* what) {
+  std::fprintf(stderr, "volren fuzz invariant failed: %s\n", what);
+  std::abort();
+}
+
+}  // namespace volren::fuzz

@@ -1,0 +1,118 @@
+// Writes the seed corpora of the file-format fuzz targets (fuzz/corpus/{hdf5,tiff,nrrd,nifti})
+// with volren's own writers, plus hand-made variants the writers do not produce (other sample
+// types, ASCII encoding, scaled NIfTI). Built with the fuzz targets; run as
+//   build-fuzz/fuzz/make_seeds fuzz/corpus
+// The seeds are small on purpose: libFuzzer mutates them byte by byte.
+#include <cstdint>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include "volren/formats.hpp"
+#include "volren/volume.hpp"
+
+namespace fs = std::filesystem;
+
+namespace {
+
+void write_bytes(const fs::path& p, const std::string& bytes) {
+  std::ofstream out(p, std::ios::binary | std::ios::trunc);
+  out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+}
+
+template <class T>
+volren::Volume ramp(volren::Dims d, T step) {
+  std::vector<T> v(d.count());
+  for (std::size_t i = 0; i < v.size(); ++i) v[i] = static_cast<T>(static_cast<T>(i) * step);
+  return volren::Volume::from_vector<T>(d, std::move(v));
+}
+
+// NIfTI-1 single file (.nii): 348-byte header, 4 extension bytes, samples.
+std::string nifti1(std::int16_t datatype, std::int16_t bitpix, const std::int16_t dims[3],
+                   const std::string& data, float slope, float inter, std::int16_t units) {
+  std::string h(352, '\0');
+  auto i32 = [&](std::size_t at, std::int32_t v) { std::memcpy(&h[at], &v, 4); };
+  auto i16 = [&](std::size_t at, std::int16_t v) { std::memcpy(&h[at], &v, 2); };
+  auto f32 = [&](std::size_t at, float v) { std::memcpy(&h[at], &v, 4); };
+  i32(0, 348);
+  const std::int16_t dim[8] = {3, dims[0], dims[1], dims[2], 1, 1, 1, 1};
+  for (int i = 0; i < 8; ++i) i16(40 + 2 * i, dim[i]);
+  i16(70, datatype);
+  i16(72, bitpix);
+  const float pixdim[4] = {1.0f, 0.5f, 0.25f, 2.0f};
+  for (int i = 0; i < 4; ++i) f32(76 + 4 * i, pixdim[i]);
+  f32(108, 352.0f);  // vox_offset
+  f32(112, slope);
+  f32(116, inter);
+  h[123] = static_cast<char>(units);  // xyzt_units
+  std::memcpy(&h[344], "n+1\0", 4);
+  return h + data;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc != 2) {
+    std::fprintf(stderr, "usage: make_seeds CORPUS_DIR\n");
+    return 2;
+  }
+  const fs::path root = argv[1];
+  const volren::Vec3 spacing{0.5f, 1.0f, 2.0f};
+  const volren::Volume u8 = ramp<std::uint8_t>({4, 3, 2}, 10);
+  const volren::Volume u16 = ramp<std::uint16_t>({3, 3, 1}, 7000);
+  const volren::Volume f32 = ramp<float>({2, 2, 2}, 0.25f);
+  // Names without extensions: .gitignore keeps *.h5 and friends out of the repository.
+  if (volren::have_hdf5()) {
+    const fs::path d = root / "hdf5";
+    fs::create_directories(d);
+    volren::write_hdf5(d / "u8_spacing", "/volume", u8, &spacing);
+    volren::write_hdf5(d / "two_groups",
+                       std::vector<volren::Hdf5Dataset>{{"/anatomy/average_brain", f32, spacing},
+                                                        {"/expression/3A10", u16, {}}});
+  }
+  if (volren::have_tiff()) {
+    const fs::path d = root / "tiff";
+    fs::create_directories(d);
+    volren::write_tiff_stack(d / "u8_spacing", u8, &spacing);
+    volren::write_tiff_stack(d / "u16", u16);
+    volren::write_tiff_stack(d / "f32", f32);
+  }
+  if (volren::have_nrrd()) {
+    const fs::path d = root / "nrrd";
+    fs::create_directories(d);
+    volren::write_nrrd(d / "u8_spacing", u8, &spacing);
+    volren::write_nrrd(d / "f32_gzip", f32, nullptr, true);
+    volren::write_nrrd(d / "u16", u16);
+    write_bytes(d / "short_ascii",
+                "NRRD0004\ntype: short\ndimension: 3\nsizes: 2 2 1\nspacings: 1 2 3\n"
+                "encoding: ascii\n\n1 -2 3 400\n");
+    write_bytes(d / "double_2d_big_endian",
+                std::string("NRRD0004\ntype: double\ndimension: 2\nsizes: 1 1\nendian: big\n"
+                            "encoding: raw\n\n") +
+                    std::string("\x3f\xf0\0\0\0\0\0\0", 8));
+  }
+  if (volren::have_nifti()) {
+    const fs::path d = root / "nifti";
+    fs::create_directories(d);
+    const std::int16_t dims[3] = {4, 3, 2};
+    std::string u8_data(24, '\0');
+    for (int i = 0; i < 24; ++i) u8_data[i] = static_cast<char>(i * 10);
+    write_bytes(d / "u8_mm", nifti1(2, 8, dims, u8_data, 0.0f, 0.0f, 2));
+    std::string i16_data(48, '\0');
+    for (int i = 0; i < 24; ++i) {
+      const std::int16_t v = static_cast<std::int16_t>(i * 100 - 1000);
+      std::memcpy(&i16_data[2 * i], &v, 2);
+    }
+    write_bytes(d / "i16_scaled_um", nifti1(4, 16, dims, i16_data, 0.5f, 10.0f, 3));
+    std::string f32_data(96, '\0');
+    for (int i = 0; i < 24; ++i) {
+      const float v = 0.125f * i;
+      std::memcpy(&f32_data[4 * i], &v, 4);
+    }
+    write_bytes(d / "f32", nifti1(16, 32, dims, f32_data, 1.0f, 0.0f, 0));
+  }
+  return 0;
+}

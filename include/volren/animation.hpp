@@ -1,0 +1,138 @@
+// Animation and frame output: per-frame pass and camera values interpolated from keyframes, and
+// the post-processing (SPEC §9) that turns rendered frames into displayable images and movies.
+//
+// Everything here is a pure function of its arguments (frame index -> Pass/Camera values; frame +
+// options -> pixels), so the interpolation is unit-testable without rendering. The scene-file
+// keys that fill these structs are documented in docs/animation.md.
+#pragma once
+
+#include <cstddef>
+#include <limits>
+#include <optional>
+#include <span>
+#include <vector>
+
+#include "volren/camera.hpp"
+#include "volren/image.hpp"
+#include "volren/math.hpp"
+#include "volren/pass.hpp"
+
+namespace volren {
+
+/// Unit quaternion w + xi + yj + zk, in double so that slerp and powers do not drift.
+struct Quat {
+  double w = 1.0;
+  double x = 0.0;
+  double y = 0.0;
+  double z = 0.0;
+};
+
+/// The rotation of an orthonormal, right-handed matrix (throws Error(invalid_argument) naming
+/// `argument` when it is not orthonormal within 1e-3 or has determinant -1).
+Quat quat_from_matrix(const Mat3& rotation, const char* argument = "rotation");
+Mat3 matrix_from_quat(const Quat& q);
+
+/// Spherical linear interpolation along the shorter arc: t = 0 gives a, t = 1 gives b (as a
+/// rotation; the quaternion may be -b). t outside [0, 1] extrapolates along the same great circle.
+Quat slerp(Quat a, Quat b, double t);
+
+/// R^t for a rotation R and any real t (t = 3: R*R*R), about R's own axis.
+Mat3 rotation_power(const Mat3& rotation, double t);
+
+/// A value keyed at a frame (0-based).
+template <class T>
+struct Key {
+  int frame = 0;
+  T value{};
+};
+
+/// Keyframed values of one pass. An empty track leaves the pass's own value alone; a track with
+/// keys is linear between neighbouring keys and holds the first (last) key's value before
+/// (after) it. Keys are sorted by strictly increasing frame.
+struct PassAnimation {
+  std::vector<Key<float>> emission, absorption, reflection;  ///< Pass::factors
+  std::vector<Key<Vec3>> color;                              ///< Pass::color
+  std::vector<Key<float>> opacity_threshold;                 ///< Pass::opacity_threshold
+  /// Pass::masks[0].factors (the factors applied inside the pass's mask).
+  std::vector<Key<float>> mask_emission, mask_absorption, mask_reflection;
+
+  bool empty() const;
+};
+
+/// Keyframed camera values: rotation by quaternion slerp, distance and focal length linearly.
+struct CameraAnimation {
+  std::vector<Key<Mat3>> rotation;
+  std::vector<Key<float>> distance, focal_length;
+};
+
+struct Animation {
+  int frames = 1;     ///< frame count, >= 1
+  double fps = 24.0;  ///< frames per second of the timeline (the movie's rate unless overridden)
+  /// Degrees [a, b, c]: each frame applies Camera::rotate(a, b, c) once more, after the keyed
+  /// rotation: R(f) = R_keyed(f) * (Rx(a) Ry(b) Rz(c))^f. [0, 5, 0] turns 5 degrees per frame
+  /// about the camera's vertical axis, as the paper's case study does.
+  Vec3 rotate_per_frame{0.0f, 0.0f, 0.0f};
+  /// One entry per scene pass (index = pass index); may be shorter than the pass list.
+  std::vector<PassAnimation> passes;
+  CameraAnimation camera;
+};
+
+/// Throws Error(invalid_argument) naming the field ("animation.passes[1].emission[2].frame") when
+/// frames < 1, fps is not finite and > 0, keys are outside [0, frames) or not strictly increasing,
+/// a keyed value is not finite, an opacity threshold leaves (0, 1], there are more pass entries
+/// than passes, or a mask track belongs to a pass without exactly one mask.
+void validate_animation(const Animation& animation, std::span<const Pass> passes);
+
+/// Linear interpolation of a track at `frame` (fallback when the track is empty). Endpoints are
+/// exact: at a key's frame the key's value is returned unchanged.
+float interpolate(std::span<const Key<float>> keys, double frame, float fallback);
+Vec3 interpolate(std::span<const Key<Vec3>> keys, double frame, Vec3 fallback);
+/// Rotation tracks interpolate by quaternion slerp.
+Mat3 interpolate(std::span<const Key<Mat3>> keys, double frame, const Mat3& fallback);
+
+/// The passes at `frame`: copies of `base` with the keyed values of `animation` applied.
+std::vector<Pass> animate_passes(std::span<const Pass> base, const Animation& animation, int frame);
+/// The camera at `frame`: keyed rotation, distance and focal length, then rotate_per_frame.
+Camera animate_camera(const Camera& base, const Animation& animation, int frame);
+
+// --- Output post-processing (SPEC §9) ---
+
+enum class Normalization {
+  none,      ///< values as rendered (then clamped to [0, 1] by the writers)
+  image,     ///< each frame by its own min/max (SPEC §9 normalize image)
+  sequence,  ///< all frames by the min/max over all of them (SPEC §9 normalize sequence)
+};
+
+/// What turns rendered frames into display images: normalize, then x^gamma, then 1 - x. The
+/// paper's white-background movie is {sequence, 0.5, true}.
+struct OutputOptions {
+  Normalization normalize = Normalization::image;
+  double gamma = 1.0;  ///< finite, > 0; 0.5 is the paper's sqrt
+  bool complement = false;
+  /// Movie frame rate; unset = Animation::fps.
+  std::optional<double> fps;
+  /// Frames (0-based) of an animated scene also written as PNGs next to the movie.
+  std::vector<int> png_frames;
+};
+
+/// Min and max over R, G, B, extended frame by frame (the m, M of SPEC §9).
+struct ColorRange {
+  float min = std::numeric_limits<float>::infinity();
+  float max = -std::numeric_limits<float>::infinity();
+
+  /// Extends the range by R, G, B of `rgb` (interleaved triples or RGBA quadruples, by `stride`
+  /// 3 or 4). Throws Error(invalid_argument) naming `argument` on NaN or Inf.
+  void extend(std::span<const float> values, int stride, const char* argument = "image");
+  void extend(const Image& image, const char* argument = "image");
+  void merge(const ColorRange& other);
+};
+
+/// SPEC §9 normalization of R, G, B with a given range: m >= 0 ⇒ x / M, else (x - m) / (M - m);
+/// M == m (or an empty range) ⇒ zeros. Alpha unchanged.
+Image normalize_with_range(Image image, const ColorRange& range);
+
+/// normalize (with `range` for Normalization::sequence; the image's own range for image; none
+/// for none), then apply_gamma, then complement. Alpha unchanged; values are not clamped.
+Image finish_frame(Image frame, const OutputOptions& options, const ColorRange& range = {});
+
+}  // namespace volren

@@ -1,0 +1,739 @@
+classdef VolumeRender < handle
+    % VolumeRender  Direct volume renderer with emission, absorption and reflection.
+    %
+    %   r = VolumeRender() creates a renderer; r = VolumeRender('Name', value, ...)
+    %   also sets properties (e.g. VolumeRender('Backend', 'cpu')). Set the volumes,
+    %   the camera and the lights, then call r.render(). It renders on the GPU
+    %   (CUDA) when one is present and on the CPU otherwise (see Backend).
+    %
+    %   Conventions kept from the original VolumeRender toolbox:
+    %   - Volume data is indexed (x, y, z): size(Data) = [nx ny nz].
+    %   - ElementSizeUm and LightSource.Position are given in reversed order
+    %     [z y x] -- the order of the HDF5 attribute element_size_um, which
+    %     scripts pass straight through:
+    %       r.ElementSizeUm = h5readatt(file, dataset, 'element_size_um');
+    %       r.ElementSizeUm = [2 1 1];   % z spacing 2, y 1, x 1
+    %   - RotationMatrix's columns are the camera axes in world (x, y, z); the
+    %     eye sits at -DistanceToObject along the third column and looks along it:
+    %       r.RotationMatrix = eye(3);   % look along +z, image rows along +y
+    %   - The output image(row, col, :) is pixel (col-1, row-1) of the camera
+    %     image (SPEC §3): rows grow along the camera's y axis, columns along x,
+    %     so size(image) = [ImageResolution(2) ImageResolution(1) 3].
+    %
+    %   VolumeRender properties (defaults in brackets):
+    %     FocalLength        - eye to image plane, image half-width = 1 [3]
+    %     DistanceToObject   - eye to the volume's centre [6]
+    %     OpacityThreshold   - early ray termination, in (0, 1] [0.95]
+    %     LightSources       - 1xN LightSource, positions [z y x] [none]
+    %     Color              - RGB material colour [1 1 1]
+    %     FactorEmission     - emission multiplier [1]
+    %     FactorReflection   - reflection multiplier [1]
+    %     FactorAbsorption   - absorption multiplier [1]
+    %     CameraXOffset      - stereo eye separation; 0 = mono [0]
+    %     StereoOutput       - StereoRenderMode [StereoRenderMode.RedCyan]
+    %     ElementSizeUm      - voxel spacing [z y x] [1 1 1]
+    %     RotationMatrix     - camera axes as columns [eye(3)]
+    %     ImageResolution    - [width height] in pixels [unset: [0 0]]
+    %     VolumeEmission     - Volume (required) [false]
+    %     VolumeAbsorption   - Volume (required; may be VolumeEmission) [false]
+    %     VolumeReflection   - Volume [Volume(1)]
+    %     VolumeGradientX/Y/Z - precomputed gradient Volumes, all three or none;
+    %                          false = central differences on the fly [false]
+    %     VolumeIllumination - lookup table Volume, e.g. HenyeyGreenstein(64);
+    %                          false = no reflected light (warns) [false]
+    %   Extensions beyond the original toolbox:
+    %     Backend            - 'auto' | 'cuda' | 'cpu' ['auto']
+    %     VolumeMask         - Volume; inside where it exceeds MaskThreshold [false]
+    %     MaskThreshold      - [0.5]
+    %     MaskFactorEmission, MaskFactorAbsorption, MaskFactorReflection -
+    %                          multipliers inside the mask (a fade without
+    %                          changing Data: SPEC §13) [1]
+    %     AllowNonFinite     - NaN/Inf voxels warn instead of failing [false]
+    %
+    %   VolumeRender methods:
+    %     render               - render an image (H x W x 3 single)
+    %     renderSequence       - render many frames in one call
+    %     rotate               - RotationMatrix = RotationMatrix * Rx(a)*Ry(b)*Rz(c)
+    %     syncVolumes          - make the volumes resident on the device now
+    %     memInfo              - device memory and upload counters
+    %     memClear             - free the device memory this renderer holds
+    %     resetGradientVolumes - back to on-the-fly gradients
+    %     normalizeImage       - (static) scale an image to [0, 1]
+    %     normalizeSequence    - (static) scale an image sequence to [0, 1]
+    %
+    %   Example:
+    %     data = h5read(file, '/anatomy/average_brain');
+    %     v = Volume(data);
+    %     r = VolumeRender();
+    %     r.VolumeEmission = v;  r.VolumeAbsorption = v;
+    %     r.VolumeIllumination = Volume(HenyeyGreenstein(64));
+    %     r.LightSources = LightSource([0, 15, -15], [1, 1, 1]);
+    %     r.ElementSizeUm = h5readatt(file, '/anatomy/average_brain', 'element_size_um');
+    %     r.ImageResolution = size(v.Data, [1 2]);
+    %     r.rotate(90, 0, 0);
+    %     img = VolumeRender.normalizeImage(r.render());
+    %     imwrite(img, 'brain.png');
+    %
+    %   Errors have identifiers volren:invalidArgument, volren:outOfDeviceMemory,
+    %   volren:outOfHostMemory, volren:io, volren:unsupported, volren:device and
+    %   volren:internal; warnings volren:negativeAbsorption, volren:noReflectedLight,
+    %   volren:nonfiniteVoxels (each once per renderer).
+    %
+    %   See also Volume, LightSource, StereoRenderMode, HenyeyGreenstein.
+
+    properties
+        % FocalLength  Distance eye -> image plane (the image spans [-1, 1] horizontally).
+        FocalLength = 3.0;
+        % DistanceToObject  Distance from the eye to the centre of the volume.
+        DistanceToObject = 6.0;
+        % OpacityThreshold  A ray stops once its opacity exceeds this, in (0, 1].
+        OpacityThreshold = 0.95;
+        % LightSources  1xN LightSource (positions [z y x]); empty = no lights.
+        LightSources = LightSource();
+        % Color  RGB colour of the material, 1x3.
+        Color = [1, 1, 1];
+        % FactorEmission  Multiplier of the emission samples.
+        FactorEmission = 1.0;
+        % FactorReflection  Multiplier of the reflection samples.
+        FactorReflection = 1.0;
+        % FactorAbsorption  Multiplier of the absorption samples.
+        FactorAbsorption = 1.0;
+        % CameraXOffset  Stereo eye separation (each eye moves by half); 0 = mono.
+        CameraXOffset = 0;
+        % StereoOutput  StereoRenderMode.RedCyan or StereoRenderMode.LeftRightHorizontal.
+        StereoOutput = StereoRenderMode.RedCyan;
+        % ElementSizeUm  Voxel spacing in reversed order [z y x], each > 0.
+        ElementSizeUm = [1, 1, 1];
+        % RotationMatrix  3x3; its columns are the camera axes in world (x, y, z).
+        RotationMatrix = eye(3);
+        % ImageResolution  [width height] of the rendered image in pixels.
+        ImageResolution = [0, 0];
+
+        % VolumeEmission  Volume emitting light; it also defines the box (required).
+        VolumeEmission = false;
+        % VolumeAbsorption  Volume absorbing light (required; often VolumeEmission).
+        VolumeAbsorption = false;
+        % VolumeReflection  Volume scaling the reflected light (default Volume(1)).
+        VolumeReflection = false;
+        % VolumeGradientX  Precomputed x gradient (with Y and Z), or false.
+        VolumeGradientX = false;
+        % VolumeGradientY  Precomputed y gradient (with X and Z), or false.
+        VolumeGradientY = false;
+        % VolumeGradientZ  Precomputed z gradient (with X and Y), or false.
+        VolumeGradientZ = false;
+        % VolumeIllumination  Illumination lookup table (Volume(HenyeyGreenstein(n))), or false.
+        VolumeIllumination = false;
+
+        % Backend  'auto' (CUDA when available, else CPU), 'cuda' or 'cpu'.
+        Backend = 'auto';
+        % VolumeMask  Volume marking a region (where it exceeds MaskThreshold), or false.
+        VolumeMask = false;
+        % MaskThreshold  Inside the mask where VolumeMask's sample exceeds this.
+        MaskThreshold = 0.5;
+        % MaskFactorEmission  Emission multiplier inside VolumeMask.
+        MaskFactorEmission = 1.0;
+        % MaskFactorAbsorption  Absorption multiplier inside VolumeMask.
+        MaskFactorAbsorption = 1.0;
+        % MaskFactorReflection  Reflection multiplier inside VolumeMask.
+        MaskFactorReflection = 1.0;
+        % AllowNonFinite  true: NaN/Inf voxels give a warning instead of an error.
+        AllowNonFinite = false;
+    end
+
+    properties (SetAccess = private, Hidden = true)
+        % Handle  The MEX renderer (uint64; 0 = not created yet).
+        Handle = uint64(0);
+    end
+
+    methods
+        function this = VolumeRender(varargin)
+            % VolumeRender  Create a renderer; optional 'Name', value pairs set properties.
+            this.VolumeReflection = Volume(1);
+            if mod(numel(varargin), 2) ~= 0
+                error('volren:invalidArgument', ...
+                      'VolumeRender: expected Name, Value pairs, got %d arguments', ...
+                      numel(varargin));
+            end
+            for k = 1:2:numel(varargin)
+                name = varargin{k};
+                if ~ischar(name) || ~isprop(this, name)
+                    error('volren:invalidArgument', 'VolumeRender: unknown property %s', ...
+                          VolumeRender.describe(name));
+                end
+                this.(name) = varargin{k + 1};
+            end
+        end
+
+        function delete(this)
+            % delete  Free the renderer and everything it holds on the device.
+            if this.Handle ~= 0
+                h = this.Handle;
+                this.Handle = uint64(0);
+                try
+                    volren_mex('delete', h);
+                catch
+                    % The MEX file may be gone already (Octave shutting down).
+                end
+            end
+        end
+
+        function rotate(this, alpha, beta, gamma)
+            % rotate  Turn the camera: RotationMatrix = RotationMatrix * Rx(a)*Ry(b)*Rz(c).
+            %   Angles in degrees. Rx = [1 0 0; 0 c -s; 0 s c], Ry = [c 0 s; 0 1 0; -s 0 c],
+            %   Rz = [c -s 0; s c 0; 0 0 1]. r.rotate(0, 10, 0) turns the view by 10
+            %   degrees about the camera's y axis (a turntable step).
+            if nargin < 4
+                error('volren:invalidArgument', ...
+                      'VolumeRender.rotate: expected rotate(alpha, beta, gamma)');
+            end
+            angles = [VolumeRender.realScalar(alpha, 'rotate alpha'), ...
+                      VolumeRender.realScalar(beta, 'rotate beta'), ...
+                      VolumeRender.realScalar(gamma, 'rotate gamma')];
+            this.RotationMatrix = this.RotationMatrix * VolumeRender.rotationFromAngles(angles);
+        end
+
+        function [image, alpha] = render(this)
+            % render  Render the scene: an H x W x 3 single image, linear and unnormalized.
+            %   [image, alpha] = r.render() also returns the opacity (H x W).
+            %   With CameraXOffset ~= 0 it renders both eyes (SPEC §8) and combines them
+            %   as StereoOutput says: RedCyan gives H x W x 3, LeftRightHorizontal H x 2W x 3.
+            %   Scale the result for display with VolumeRender.normalizeImage.
+            [cfg, ids, versions, data] = this.sceneCall(this.RotationMatrix, 1);
+            h = this.rendererHandle();
+            if nargout > 1
+                [image, alpha] = volren_mex('render', h, cfg, ids, versions, data{:});
+            else
+                image = volren_mex('render', h, cfg, ids, versions, data{:});
+            end
+        end
+
+        function [sequence, alpha] = renderSequence(this, n, angles, varargin)
+            % renderSequence  Render N frames in one call: H x W x 3 x N single.
+            %   seq = r.renderSequence(n, [a b c]) renders frame 1 with the current
+            %   RotationMatrix, then rotates by rotate(a, b, c) before each next frame --
+            %   the usual turntable loop, without a call per frame. ANGLES may also be
+            %   n x 3 (one rotation after each frame). Afterwards RotationMatrix is where
+            %   the loop would have left it (rotated n times).
+            %   Name, value pairs with one value per frame (or one for all):
+            %     'FactorEmission', 'FactorAbsorption', 'FactorReflection',
+            %     'MaskFactorEmission', 'MaskFactorAbsorption', 'MaskFactorReflection'
+            %   e.g. r.renderSequence(180, [0 5 0], 'MaskFactorEmission', linspace(1, 0.2, 180)).
+            if nargin < 2
+                error('volren:invalidArgument', 'VolumeRender.renderSequence: n is missing');
+            end
+            if ~isnumeric(n) || ~isscalar(n) || ~isreal(n) || n < 1 || n ~= round(n)
+                error('volren:invalidArgument', ...
+                      'VolumeRender.renderSequence: n must be a positive integer');
+            end
+            if nargin < 3
+                angles = [0, 0, 0];
+            end
+            if ~isnumeric(angles) || ~isreal(angles) || size(angles, 2) ~= 3 ...
+                    || ~(size(angles, 1) == 1 || size(angles, 1) == n) || any(~isfinite(angles(:)))
+                error('volren:invalidArgument', ...
+                      'VolumeRender.renderSequence: angles must be finite, 1x3 or %dx3', n);
+            end
+            if mod(numel(varargin), 2) ~= 0
+                error('volren:invalidArgument', ...
+                      'VolumeRender.renderSequence: expected Name, Value pairs');
+            end
+            factors = repmat([this.FactorEmission, this.FactorAbsorption, ...
+                              this.FactorReflection], n, 1);
+            maskFactors = repmat([this.MaskFactorEmission, this.MaskFactorAbsorption, ...
+                                  this.MaskFactorReflection], n, 1);
+            names = {'FactorEmission', 'FactorAbsorption', 'FactorReflection'};
+            maskNames = {'MaskFactorEmission', 'MaskFactorAbsorption', 'MaskFactorReflection'};
+            for k = 1:2:numel(varargin)
+                name = varargin{k};
+                value = varargin{k + 1};
+                if ~ischar(name)
+                    error('volren:invalidArgument', ...
+                          'VolumeRender.renderSequence: names must be text');
+                end
+                if ~isnumeric(value) || ~isreal(value) ...
+                        || ~(numel(value) == 1 || numel(value) == n) ...
+                        || any(~isfinite(value(:)))
+                    error('volren:invalidArgument', ...
+                          'VolumeRender.renderSequence: %s must be finite, one value or %d', ...
+                          name, n);
+                end
+                column = double(value(:)) .* ones(n, 1);
+                i = find(strcmp(name, names));
+                j = find(strcmp(name, maskNames));
+                if ~isempty(i)
+                    factors(:, i) = column;
+                elseif ~isempty(j)
+                    maskFactors(:, j) = column;
+                else
+                    error('volren:invalidArgument', ...
+                          'VolumeRender.renderSequence: unknown option %s', name);
+                end
+            end
+            rotations = zeros(3, 3, n);
+            R = this.RotationMatrix;
+            for k = 1:n
+                rotations(:, :, k) = R;
+                R = R * VolumeRender.rotationFromAngles(angles(min(k, size(angles, 1)), :));
+            end
+            [cfg, ids, versions, data] = this.sceneCall(rotations, n);
+            cfg.factors = factors;
+            cfg.maskFactors = maskFactors;
+            h = this.rendererHandle();
+            if nargout > 1
+                [sequence, alpha] = volren_mex('render', h, cfg, ids, versions, data{:});
+            else
+                sequence = volren_mex('render', h, cfg, ids, versions, data{:});
+            end
+            this.RotationMatrix = R;
+        end
+
+        function syncVolumes(this)
+            % syncVolumes  Make every volume of the scene resident on the device now.
+            %   render() does this itself (uploading only volumes that changed); call
+            %   it to move the upload out of a timed loop. It validates the scene.
+            [cfg, ids, versions, data] = this.sceneCall(this.RotationMatrix, 1);
+            cfg.width = 1;
+            cfg.height = 1;
+            cfg.xOffset = 0;
+            volren_mex('render', this.rendererHandle(), cfg, ids, versions, data{:});
+        end
+
+        function info = memInfo(this)
+            % memInfo  Device memory of this renderer and its upload counters.
+            %   r.memInfo() prints a report; s = r.memInfo() returns a struct with
+            %   backend, device, uploadCount, uploadBytes, residentBytes, bufferBytes,
+            %   deviceFreeBytes, deviceTotalBytes, volumes (id, version, dims, type,
+            %   bytes, roles), volumeUpdates (volumes rendered at a new version -- the
+            %   re-uploads a GPU makes; counted on the CPU backend too), frames,
+            %   borrows, marks and cachedVolumes (the toolbox's views of Volume data:
+            %   made, marked changed, held).
+            s = volren_mex('memInfo', this.rendererHandle());
+            if nargout > 0
+                info = s;
+                return;
+            end
+            fprintf('volren %s backend (%s)\n', s.backend, s.device);
+            fprintf('  resident: %d volumes, %s (buffers %s)\n', numel(s.volumes), ...
+                    VolumeRender.bytesText(s.residentBytes), VolumeRender.bytesText(s.bufferBytes));
+            if s.deviceTotalBytes > 0
+                fprintf('  device memory: %s free of %s\n', ...
+                        VolumeRender.bytesText(s.deviceFreeBytes), ...
+                        VolumeRender.bytesText(s.deviceTotalBytes));
+            end
+            fprintf('  uploads: %d (%s); volume updates: %d; frames: %d\n', s.uploadCount, ...
+                    VolumeRender.bytesText(s.uploadBytes), s.volumeUpdates, s.frames);
+            for k = 1:numel(s.volumes)
+                v = s.volumes(k);
+                fprintf('  [%d] %dx%dx%d %s, %s: %s\n', k, v.dims, v.type, ...
+                        VolumeRender.bytesText(v.bytes), strjoin(v.roles, ', '));
+            end
+        end
+
+        function memClear(this)
+            % memClear  Free all device memory this renderer holds; it stays usable.
+            if this.Handle ~= 0
+                volren_mex('memClear', this.Handle);
+            end
+        end
+
+        function resetGradientVolumes(this)
+            % resetGradientVolumes  Drop VolumeGradientX/Y/Z: gradients on the fly again.
+            this.VolumeGradientX = false;
+            this.VolumeGradientY = false;
+            this.VolumeGradientZ = false;
+        end
+    end
+
+    % Property validation: Octave ignores size/class declarations in properties
+    % blocks, so every rule is checked here, with the property's name in the error.
+    methods
+        function set.FocalLength(this, v)
+            v = VolumeRender.realScalar(v, 'FocalLength');
+            if v <= 0
+                error('volren:invalidArgument', 'FocalLength must be > 0, got %g', v);
+            end
+            this.FocalLength = v;
+        end
+
+        function set.DistanceToObject(this, v)
+            this.DistanceToObject = VolumeRender.realScalar(v, 'DistanceToObject');
+        end
+
+        function set.OpacityThreshold(this, v)
+            v = VolumeRender.realScalar(v, 'OpacityThreshold');
+            if v <= 0 || v > 1
+                error('volren:invalidArgument', 'OpacityThreshold must be in (0, 1], got %g', v);
+            end
+            this.OpacityThreshold = v;
+        end
+
+        function set.LightSources(this, v)
+            if isa(v, 'LightSource')
+                this.LightSources = v;
+            elseif (isnumeric(v) && isempty(v)) || (islogical(v) && isscalar(v) && ~v)
+                this.LightSources = LightSource();
+            else
+                error('volren:invalidArgument', ...
+                      'LightSources must be a 1xN vector of LightSource, got %s', class(v));
+            end
+        end
+
+        function set.Color(this, v)
+            this.Color = VolumeRender.realVector3(v, 'Color');
+        end
+
+        function set.FactorEmission(this, v)
+            this.FactorEmission = VolumeRender.realScalar(v, 'FactorEmission');
+        end
+
+        function set.FactorReflection(this, v)
+            this.FactorReflection = VolumeRender.realScalar(v, 'FactorReflection');
+        end
+
+        function set.FactorAbsorption(this, v)
+            this.FactorAbsorption = VolumeRender.realScalar(v, 'FactorAbsorption');
+        end
+
+        function set.CameraXOffset(this, v)
+            this.CameraXOffset = VolumeRender.realScalar(v, 'CameraXOffset');
+        end
+
+        function set.StereoOutput(this, v)
+            if isa(v, 'StereoRenderMode')
+                this.StereoOutput = v;
+            elseif ischar(v) && any(strcmp(v, {'RedCyan', 'red-cyan'}))
+                this.StereoOutput = StereoRenderMode.RedCyan;
+            elseif ischar(v) && any(strcmp(v, {'LeftRightHorizontal', 'left-right-horizontal'}))
+                this.StereoOutput = StereoRenderMode.LeftRightHorizontal;
+            else
+                error('volren:invalidArgument', ...
+                      ['StereoOutput must be StereoRenderMode.RedCyan or ', ...
+                       'StereoRenderMode.LeftRightHorizontal']);
+            end
+        end
+
+        function set.ElementSizeUm(this, v)
+            v = VolumeRender.realVector3(v, 'ElementSizeUm');
+            if any(v <= 0)
+                error('volren:invalidArgument', 'ElementSizeUm must be > 0, got [%s]', num2str(v));
+            end
+            this.ElementSizeUm = v;
+        end
+
+        function set.RotationMatrix(this, v)
+            if ~isnumeric(v) || ~isreal(v) || ~isequal(size(v), [3 3]) || any(~isfinite(v(:)))
+                error('volren:invalidArgument', 'RotationMatrix must be a finite real 3x3 matrix');
+            end
+            this.RotationMatrix = double(v);
+        end
+
+        function set.ImageResolution(this, v)
+            if ~isnumeric(v) || ~isreal(v) || numel(v) ~= 2 || any(~isfinite(v(:))) ...
+                    || any(v(:) < 0) || any(v(:) ~= round(v(:)))
+                error('volren:invalidArgument', ...
+                      'ImageResolution must be [width height], two positive integers');
+            end
+            this.ImageResolution = double(v(:)');
+        end
+
+        function set.VolumeEmission(this, v)
+            this.VolumeEmission = VolumeRender.volumeOrNone(v, 'VolumeEmission', true);
+        end
+
+        function set.VolumeAbsorption(this, v)
+            this.VolumeAbsorption = VolumeRender.volumeOrNone(v, 'VolumeAbsorption', true);
+        end
+
+        function set.VolumeReflection(this, v)
+            this.VolumeReflection = VolumeRender.volumeOrNone(v, 'VolumeReflection', false);
+        end
+
+        function set.VolumeGradientX(this, v)
+            this.VolumeGradientX = VolumeRender.volumeOrNone(v, 'VolumeGradientX', true);
+        end
+
+        function set.VolumeGradientY(this, v)
+            this.VolumeGradientY = VolumeRender.volumeOrNone(v, 'VolumeGradientY', true);
+        end
+
+        function set.VolumeGradientZ(this, v)
+            this.VolumeGradientZ = VolumeRender.volumeOrNone(v, 'VolumeGradientZ', true);
+        end
+
+        function set.VolumeIllumination(this, v)
+            this.VolumeIllumination = VolumeRender.volumeOrNone(v, 'VolumeIllumination', true);
+        end
+
+        function set.VolumeMask(this, v)
+            this.VolumeMask = VolumeRender.volumeOrNone(v, 'VolumeMask', true);
+        end
+
+        function set.MaskThreshold(this, v)
+            this.MaskThreshold = VolumeRender.realScalar(v, 'MaskThreshold');
+        end
+
+        function set.MaskFactorEmission(this, v)
+            this.MaskFactorEmission = VolumeRender.realScalar(v, 'MaskFactorEmission');
+        end
+
+        function set.MaskFactorAbsorption(this, v)
+            this.MaskFactorAbsorption = VolumeRender.realScalar(v, 'MaskFactorAbsorption');
+        end
+
+        function set.MaskFactorReflection(this, v)
+            this.MaskFactorReflection = VolumeRender.realScalar(v, 'MaskFactorReflection');
+        end
+
+        function set.AllowNonFinite(this, v)
+            if ~(islogical(v) || isnumeric(v)) || ~isscalar(v) || ~isreal(v) || isnan(v)
+                error('volren:invalidArgument', 'AllowNonFinite must be true or false');
+            end
+            this.AllowNonFinite = logical(v);
+        end
+
+        function set.Backend(this, v)
+            if ~ischar(v) || ~any(strcmp(v, {'auto', 'cuda', 'cpu'}))
+                error('volren:invalidArgument', 'Backend must be ''auto'', ''cuda'' or ''cpu''');
+            end
+            if ~strcmp(v, this.Backend) && this.Handle ~= 0
+                % A new backend needs a new renderer; made at the next render().
+                h = this.Handle;
+                this.Handle = uint64(0);
+                volren_mex('delete', h);
+            end
+            this.Backend = v;
+        end
+    end
+
+    methods (Access = protected)
+        function h = rendererHandle(this)
+            % rendererHandle  The MEX renderer, created on first use.
+            if this.Handle == 0
+                this.Handle = volren_mex('new', this.Backend);
+            end
+            h = this.Handle;
+        end
+
+        function [cfg, ids, versions, data] = sceneCall(this, rotations, frames)
+            % sceneCall  The arguments of volren_mex('render'): every convention of the
+            %   toolbox is applied here ([z y x] -> (x, y, z)), so the MEX sees world values.
+            if ~isa(this.VolumeEmission, 'Volume')
+                error('volren:invalidArgument', 'VolumeEmission is not set: assign a Volume');
+            end
+            if ~isa(this.VolumeAbsorption, 'Volume')
+                error('volren:invalidArgument', ...
+                      'VolumeAbsorption is not set: assign a Volume (it may be VolumeEmission)');
+            end
+            gradients = {this.VolumeGradientX, this.VolumeGradientY, this.VolumeGradientZ};
+            given = cellfun(@(g) isa(g, 'Volume'), gradients);
+            if any(given) && ~all(given)
+                names = {'VolumeGradientX', 'VolumeGradientY', 'VolumeGradientZ'};
+                error('volren:invalidArgument', ...
+                      'VolumeGradientX/Y/Z must be set all three or none; missing: %s', ...
+                      strjoin(names(~given), ', '));
+            end
+            if any(this.ImageResolution < 1)
+                error('volren:invalidArgument', ...
+                      ['ImageResolution is not set: assign [width height], ', ...
+                       'e.g. size(v.Data, [1 2])']);
+            end
+            roles = {'emission', 'absorption', 'reflection', 'gradientX', 'gradientY', ...
+                     'gradientZ', 'illumination', 'mask'};
+            volumes = {this.VolumeEmission, this.VolumeAbsorption, this.VolumeReflection, ...
+                       gradients{:}, this.VolumeIllumination, this.VolumeMask};
+            ids = zeros(0, 1, 'uint64');
+            versions = zeros(0, 1);
+            data = {};
+            cfg = struct();
+            for k = 1:numel(roles)
+                v = volumes{k};
+                index = 0;
+                if isa(v, 'Volume')
+                    index = find(ids == v.Id, 1);
+                    if isempty(index)
+                        ids(end + 1, 1) = v.Id;
+                        versions(end + 1, 1) = v.Version;
+                        data{end + 1} = v.Data;
+                        index = numel(ids);
+                    end
+                end
+                cfg.(roles{k}) = index;
+            end
+            cfg.width = this.ImageResolution(1);
+            cfg.height = this.ImageResolution(2);
+            cfg.focalLength = this.FocalLength;
+            cfg.distance = this.DistanceToObject;
+            cfg.xOffset = this.CameraXOffset;
+            if this.StereoOutput == StereoRenderMode.LeftRightHorizontal
+                cfg.stereo = 'sideBySide';
+            else
+                cfg.stereo = 'anaglyph';
+            end
+            cfg.rotations = rotations;
+            cfg.factors = [this.FactorEmission, this.FactorAbsorption, this.FactorReflection];
+            cfg.maskFactors = [this.MaskFactorEmission, this.MaskFactorAbsorption, ...
+                               this.MaskFactorReflection];
+            cfg.maskThreshold = this.MaskThreshold;
+            cfg.color = this.Color;
+            cfg.opacityThreshold = this.OpacityThreshold;
+            cfg.elementSize = fliplr(this.ElementSizeUm);   % [z y x] -> (x, y, z)
+            lights = this.LightSources;
+            if isempty(lights)
+                cfg.lights = zeros(0, 6);
+            else
+                cfg.lights = [fliplr(lights.Position), lights.Color];  % [z y x] -> (x, y, z)
+            end
+            cfg.allowNonFinite = double(this.AllowNonFinite);
+            cfg.step = 0;
+            if frames ~= size(rotations, 3)
+                error('volren:internal', 'VolumeRender: %d rotations for %d frames', ...
+                      size(rotations, 3), frames);
+            end
+        end
+    end
+
+    methods (Static)
+        function normalized = normalizeSequence(sequence)
+            % normalizeSequence  Scale an image sequence (H x W x 3 x N) to [0, 1] as a whole.
+            %   With m = min and M = max over all frames and channels: m >= 0 gives
+            %   sequence / M, m < 0 gives (sequence - m) / (M - m); M == m gives zeros
+            %   (SPEC §9). Frames keep their relative brightness, so a fade stays a fade.
+            if ~(isnumeric(sequence) || islogical(sequence)) || ~isreal(sequence) ...
+                    || isempty(sequence)
+                error('volren:invalidArgument', ...
+                      'normalizeSequence: input must be a non-empty real image sequence');
+            end
+            if ndims(sequence) > 4
+                error('volren:invalidArgument', ...
+                      'normalizeSequence: input must be H x W x C x N, got %d dimensions', ...
+                      ndims(sequence));
+            end
+            normalized = VolumeRender.normalizeRange(sequence, [], []);
+        end
+
+        function img = normalizeImage(img, minValue, maxValue)
+            % normalizeImage  Scale an image to [0, 1] (SPEC §9).
+            %   With m = min and M = max over all channels: m >= 0 gives img / M,
+            %   m < 0 gives (img - m) / (M - m); M == m gives zeros, never NaN.
+            %   normalizeImage(img, m, M) uses the given m and M instead (as
+            %   normalizeSequence does for every frame).
+            if ~(isnumeric(img) || islogical(img)) || ~isreal(img) || isempty(img)
+                error('volren:invalidArgument', ...
+                      'normalizeImage: input must be a non-empty real image');
+            end
+            if ndims(img) > 3
+                error('volren:invalidArgument', ...
+                      ['normalizeImage: input has %d dimensions; ', ...
+                       'use normalizeSequence for sequences'], ...
+                      ndims(img));
+            end
+            if nargin < 2
+                minValue = [];
+            end
+            if nargin < 3
+                maxValue = [];
+            end
+            img = VolumeRender.normalizeRange(img, minValue, maxValue);
+        end
+    end
+
+    methods (Static, Hidden = true)
+        function out = normalizeRange(x, m, M)
+            if ~isfloat(x)
+                x = double(x);
+            end
+            if isempty(m)
+                m = min(x(:));
+            end
+            if isempty(M)
+                M = max(x(:));
+            end
+            m = double(m);
+            M = double(M);
+            if ~isscalar(m) || ~isscalar(M) || ~isfinite(m) || ~isfinite(M)
+                error('volren:invalidArgument', ...
+                      'normalize: minValue and maxValue must be finite scalars');
+            end
+            if M == m
+                out = zeros(size(x), class(x));
+            elseif m >= 0
+                out = x / cast(M, class(x));
+            else
+                out = (x - cast(m, class(x))) / cast(M - m, class(x));
+            end
+        end
+
+        function R = rotationFromAngles(angles)
+            a = angles(1);
+            b = angles(2);
+            c = angles(3);
+            Rx = [1, 0, 0; 0, cosd(a), -sind(a); 0, sind(a), cosd(a)];
+            Ry = [cosd(b), 0, sind(b); 0, 1, 0; -sind(b), 0, cosd(b)];
+            Rz = [cosd(c), -sind(c), 0; sind(c), cosd(c), 0; 0, 0, 1];
+            R = Rx * Ry * Rz;
+        end
+
+        function v = realScalar(v, name)
+            if ~(isnumeric(v) || islogical(v)) || ~isscalar(v) || ~isreal(v) || ~isfinite(v)
+                error('volren:invalidArgument', '%s must be a finite real scalar, got %s', ...
+                      name, VolumeRender.describe(v));
+            end
+            v = double(v);
+        end
+
+        function v = realVector3(v, name)
+            if ~isnumeric(v) || ~isreal(v) || numel(v) ~= 3 || ~isvector(v) || any(~isfinite(v(:)))
+                error('volren:invalidArgument', '%s must be a finite real 1x3 vector, got %s', ...
+                      name, VolumeRender.describe(v));
+            end
+            v = double(v(:)');
+        end
+
+        function v = volumeOrNone(v, name, noneAllowed)
+            if isa(v, 'Volume')
+                return;
+            end
+            if noneAllowed && ((islogical(v) && isscalar(v) && ~v) || (isnumeric(v) && isempty(v)))
+                v = false;
+                return;
+            end
+            if noneAllowed
+                error('volren:invalidArgument', ...
+                      '%s must be a Volume (or false for none), got %s', ...
+                      name, VolumeRender.describe(v));
+            end
+            error('volren:invalidArgument', ...
+                  '%s must be a Volume, got %s', name, VolumeRender.describe(v));
+        end
+
+        function s = describe(v)
+            if ischar(v) && size(v, 1) <= 1
+                s = ['''', v, ''''];
+            elseif isnumeric(v) && ~isreal(v)
+                s = sprintf('a complex %s', mat2str(size(v)));
+            elseif isnumeric(v) || islogical(v)
+                if numel(v) <= 4 && isreal(v)
+                    s = mat2str(double(v));
+                else
+                    s = sprintf('a %s %s', mat2str(size(v)), class(v));
+                end
+            else
+                s = sprintf('a %s', class(v));
+            end
+        end
+
+        function s = bytesText(b)
+            units = {'B', 'KiB', 'MiB', 'GiB', 'TiB'};
+            k = 1;
+            while b >= 1024 && k < numel(units)
+                b = b / 1024;
+                k = k + 1;
+            end
+            if k == 1
+                s = sprintf('%d %s', b, units{k});
+            else
+                s = sprintf('%.1f %s', b, units{k});
+            end
+        end
+    end
+end

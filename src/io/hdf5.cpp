@@ -1,0 +1,522 @@
+// HDF5 volumes through the libhdf5 C API: the case-study file layout of SPEC §13 (datasets of
+// shape (nz, ny, nx), attribute element_size_um stored z, y, x).
+//
+// libhdf5 prints its error stack to stderr by default; every entry point here silences that
+// for its duration (restoring the caller's setting afterwards) and turns failures into
+// volren::Error carrying HDF5's own description. One mutex serializes volren's HDF5 calls, as
+// Debian's serial libhdf5 is not thread-safe.
+#include "io/atomic_file.hpp"
+#include "io/volume_sources.hpp"
+#include "volren/error.hpp"
+#include "volren/formats.hpp"
+
+#if VOLREN_HAVE_HDF5
+
+#include <hdf5.h>
+
+#include <cmath>
+#include <cstdint>
+#include <mutex>
+#include <string>
+#include <system_error>
+#include <utility>
+#include <vector>
+
+namespace volren {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+std::mutex& hdf5_mutex() {
+  static std::mutex m;
+  return m;
+}
+
+// Silences the automatic error printing while an entry point runs and holds the lock.
+class Hdf5Call {
+ public:
+  Hdf5Call() : lock_(hdf5_mutex()) {
+    H5Eget_auto2(H5E_DEFAULT, &saved_func_, &saved_data_);
+    H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+  }
+  ~Hdf5Call() {
+    H5Eclear2(H5E_DEFAULT);
+    H5Eset_auto2(H5E_DEFAULT, saved_func_, saved_data_);
+  }
+  Hdf5Call(const Hdf5Call&) = delete;
+  Hdf5Call& operator=(const Hdf5Call&) = delete;
+
+ private:
+  std::lock_guard<std::mutex> lock_;
+  H5E_auto2_t saved_func_ = nullptr;
+  void* saved_data_ = nullptr;
+};
+
+// The outermost and innermost descriptions on the error stack ("unable to open file:
+// truncated file: eof = 1024, ..."); the innermost says what is actually wrong.
+std::string hdf5_reason() {
+  struct Walk {
+    std::string first, last;
+  } walk;
+  H5Ewalk2(
+      H5E_DEFAULT, H5E_WALK_DOWNWARD,
+      [](unsigned, const H5E_error2_t* e, void* data) -> herr_t {
+        auto* w = static_cast<Walk*>(data);
+        if (e->desc != nullptr && e->desc[0] != '\0') {
+          if (w->first.empty()) w->first = e->desc;
+          w->last = e->desc;
+        }
+        return 0;
+      },
+      &walk);
+  H5Eclear2(H5E_DEFAULT);
+  if (walk.first.empty()) return "HDF5 gave no reason";
+  return walk.first == walk.last ? walk.first : walk.first + ": " + walk.last;
+}
+
+[[noreturn]] void fail(ErrorCategory category, const fs::path& file, const std::string& what) {
+  throw Error(category, file.string(), what);
+}
+
+[[noreturn]] void fail_hdf5(const fs::path& file, const std::string& what) {
+  fail(ErrorCategory::io, file, what + " (" + hdf5_reason() + ")");
+}
+
+// Owns one HDF5 identifier.
+class Id {
+ public:
+  using Close = herr_t (*)(hid_t);
+  Id() = default;
+  Id(hid_t id, Close close) : id_(id), close_(close) {}
+  ~Id() { reset(); }
+  Id(Id&& o) noexcept : id_(std::exchange(o.id_, H5I_INVALID_HID)), close_(o.close_) {}
+  Id& operator=(Id&& o) noexcept {
+    if (this != &o) {
+      reset();
+      id_ = std::exchange(o.id_, H5I_INVALID_HID);
+      close_ = o.close_;
+    }
+    return *this;
+  }
+  bool valid() const { return id_ >= 0; }
+  hid_t get() const { return id_; }
+  /// Closes now and reports whether closing succeeded (a file's final flush happens here).
+  bool close() {
+    const hid_t id = std::exchange(id_, H5I_INVALID_HID);
+    return id < 0 || close_(id) >= 0;
+  }
+
+ private:
+  void reset() {
+    if (id_ >= 0) close_(id_);
+    id_ = H5I_INVALID_HID;
+  }
+  hid_t id_ = H5I_INVALID_HID;
+  Close close_ = nullptr;
+};
+
+std::string absolute_name(const std::string& name) {
+  return !name.empty() && name.front() == '/' ? name : "/" + name;
+}
+
+Id open_file(const fs::path& path) {
+  io_detail::require_readable_file(path);
+  const htri_t is_hdf5 = H5Fis_hdf5(path.string().c_str());
+  if (is_hdf5 == 0) fail(ErrorCategory::io, path, "is not an HDF5 file");
+  Id file(H5Fopen(path.string().c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose);
+  if (!file.valid()) fail_hdf5(path, "cannot open as HDF5");
+  return file;
+}
+
+// Names of the datasets below `group` (hard links only, so the walk cannot loop forever
+// through soft links; depth-capped against hard-link cycles).
+void collect_datasets(hid_t group, const std::string& prefix, int depth,
+                      std::vector<std::string>& out) {
+  H5G_info_t info;
+  if (depth > 32 || H5Gget_info(group, &info) < 0) return;
+  for (hsize_t i = 0; i < info.nlinks; ++i) {
+    const ssize_t size =
+        H5Lget_name_by_idx(group, ".", H5_INDEX_NAME, H5_ITER_INC, i, nullptr, 0, H5P_DEFAULT);
+    if (size < 0) continue;
+    std::string name(static_cast<std::size_t>(size), '\0');
+    H5Lget_name_by_idx(group, ".", H5_INDEX_NAME, H5_ITER_INC, i, name.data(), name.size() + 1,
+                       H5P_DEFAULT);
+    H5L_info_t link;
+    if (H5Lget_info(group, name.c_str(), &link, H5P_DEFAULT) < 0 || link.type != H5L_TYPE_HARD) {
+      continue;
+    }
+    Id object(H5Oopen(group, name.c_str(), H5P_DEFAULT), H5Oclose);
+    if (!object.valid()) continue;
+    const std::string full = prefix + "/" + name;
+    const H5I_type_t type = H5Iget_type(object.get());
+    if (type == H5I_DATASET) out.push_back(full);
+    if (type == H5I_GROUP) collect_datasets(object.get(), full, depth + 1, out);
+  }
+  H5Eclear2(H5E_DEFAULT);
+}
+
+std::vector<std::string> datasets_in(hid_t file) {
+  std::vector<std::string> names;
+  collect_datasets(file, "", 0, names);
+  return names;
+}
+
+std::string names_text(const std::vector<std::string>& names) {
+  if (names.empty()) return "none";
+  std::string out;
+  for (const std::string& n : names) io_detail::append_item(out, ", ", n);
+  return out;
+}
+
+// Opens `name` (a dataset, or with `any_object` a group too), naming the first missing
+// component when it does not exist.
+Id open_object(hid_t file, const fs::path& path, const std::string& name, bool any_object) {
+  const std::string full = absolute_name(name);
+  if (full != "/") {
+    std::size_t pos = 0;
+    while (pos != std::string::npos) {
+      pos = full.find('/', pos + 1);
+      const std::string prefix = full.substr(0, pos);
+      if (prefix.size() <= 1 || prefix.back() == '/') continue;
+      const htri_t exists = H5Lexists(file, prefix.c_str(), H5P_DEFAULT);
+      if (exists <= 0) {
+        H5Eclear2(H5E_DEFAULT);
+        std::string rule =
+            "has no " + std::string(any_object ? "object" : "dataset") + " \"" + full + "\"";
+        if (prefix != full) rule += " (no \"" + prefix + "\")";
+        fail(ErrorCategory::invalid_argument, path,
+             rule + "; datasets in the file: " + names_text(datasets_in(file)));
+      }
+    }
+  }
+  Id object(H5Oopen(file, full.c_str(), H5P_DEFAULT), H5Oclose);
+  if (!object.valid()) fail_hdf5(path, "cannot open \"" + full + "\"");
+  if (!any_object && H5Iget_type(object.get()) != H5I_DATASET) {
+    fail(ErrorCategory::invalid_argument, path,
+         "\"" + full + "\" is a group, not a dataset; datasets in the file: " +
+             names_text(datasets_in(file)));
+  }
+  return object;
+}
+
+std::string type_name(hid_t type) {
+  const H5T_class_t cls = H5Tget_class(type);
+  const std::size_t bits = H5Tget_size(type) * 8;
+  switch (cls) {
+    case H5T_INTEGER:
+      return (H5Tget_sign(type) == H5T_SGN_NONE ? "uint" : "int") + std::to_string(bits);
+    case H5T_FLOAT:
+      return "float" + std::to_string(bits);
+    case H5T_STRING:
+      return "string";
+    case H5T_COMPOUND:
+      return "compound";
+    case H5T_ENUM:
+      return "enum";
+    case H5T_BITFIELD:
+      return "bitfield";
+    case H5T_OPAQUE:
+      return "opaque";
+    case H5T_REFERENCE:
+      return "reference";
+    case H5T_VLEN:
+      return "variable-length";
+    case H5T_ARRAY:
+      return "array";
+    default:
+      return "unknown";
+  }
+}
+
+// Reads the attribute as doubles, or returns false when `object` has no attribute `name`.
+bool read_attribute(hid_t object, const fs::path& path, const std::string& object_name,
+                    const std::string& name, std::vector<double>& values) {
+  const htri_t exists = H5Aexists(object, name.c_str());
+  if (exists < 0) fail_hdf5(path, "cannot look up attribute \"" + name + "\"");
+  if (exists == 0) return false;
+  Id attr(H5Aopen(object, name.c_str(), H5P_DEFAULT), H5Aclose);
+  if (!attr.valid()) fail_hdf5(path, "cannot open attribute \"" + name + "\"");
+  Id type(H5Aget_type(attr.get()), H5Tclose);
+  const H5T_class_t cls = H5Tget_class(type.get());
+  if (cls != H5T_INTEGER && cls != H5T_FLOAT) {
+    fail(ErrorCategory::unsupported, path,
+         "attribute \"" + name + "\" of \"" + object_name + "\" has type " + type_name(type.get()) +
+             "; expected numbers");
+  }
+  Id space(H5Aget_space(attr.get()), H5Sclose);
+  const hssize_t count = H5Sget_simple_extent_npoints(space.get());
+  if (count < 0) fail_hdf5(path, "cannot get the size of attribute \"" + name + "\"");
+  values.assign(static_cast<std::size_t>(count), 0.0);
+  if (count > 0 && H5Aread(attr.get(), H5T_NATIVE_DOUBLE, values.data()) < 0) {
+    fail_hdf5(path, "cannot read attribute \"" + name + "\"");
+  }
+  return true;
+}
+
+template <class T>
+Volume read_samples(hid_t dataset, hid_t memory_type, const fs::path& path, Dims dims,
+                    const std::string& name) {
+  std::vector<T> data = io_detail::allocate_samples<T>(path, dims.count());
+  if (H5Dread(dataset, memory_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data.data()) < 0) {
+    fail_hdf5(path, "cannot read dataset \"" + name + "\" (file truncated or corrupt?)");
+  }
+  return Volume::from_vector<T>(dims, std::move(data));
+}
+
+LoadedVolume read_dataset(hid_t file, const fs::path& path, const std::string& dataset_name) {
+  if (dataset_name.empty()) {
+    fail(ErrorCategory::invalid_argument, path,
+         "no dataset name given; datasets in the file: " + names_text(datasets_in(file)));
+  }
+  const std::string name = absolute_name(dataset_name);
+  Id dataset = open_object(file, path, name, false);
+  const std::string what = "dataset \"" + name + "\"";
+
+  Id space(H5Dget_space(dataset.get()), H5Sclose);
+  if (!space.valid()) fail_hdf5(path, "cannot get the shape of " + what);
+  if (H5Sget_simple_extent_type(space.get()) != H5S_SIMPLE) {
+    fail(ErrorCategory::unsupported, path, what + " is a scalar or empty, not an array");
+  }
+  const int rank = H5Sget_simple_extent_ndims(space.get());
+  if (rank < 1 || rank > H5S_MAX_RANK) fail_hdf5(path, "cannot get the rank of " + what);
+  std::vector<hsize_t> shape(static_cast<std::size_t>(rank));
+  H5Sget_simple_extent_dims(space.get(), shape.data(), nullptr);
+  // Shape (nz, ny, nx); extra leading axes are allowed only with extent 1.
+  std::string shape_text;
+  for (hsize_t s : shape) io_detail::append_item(shape_text, ", ", std::to_string(s));
+  for (int i = 0; i + 3 < rank; ++i) {
+    if (shape[static_cast<std::size_t>(i)] != 1) {
+      fail(ErrorCategory::unsupported, path,
+           what + " has shape (" + shape_text + "); expected at most 3 axes (nz, ny, nx)");
+    }
+  }
+  const auto axis = [&](int from_end) -> std::size_t {
+    return from_end < rank ? static_cast<std::size_t>(shape[rank - 1 - from_end]) : 1;
+  };
+  const Dims dims = io_detail::checked_dims(path, axis(0), axis(1), axis(2));
+
+  Id type(H5Dget_type(dataset.get()), H5Tclose);
+  if (!type.valid()) fail_hdf5(path, "cannot get the type of " + what);
+  const H5T_class_t cls = H5Tget_class(type.get());
+  const std::size_t size = H5Tget_size(type.get());
+  LoadedVolume out;
+  out.stored_type = type_name(type.get());
+  if (cls == H5T_FLOAT && size == 4) {
+    out.volume = read_samples<float>(dataset.get(), H5T_NATIVE_FLOAT, path, dims, name);
+  } else if (cls == H5T_INTEGER && size == 1 && H5Tget_sign(type.get()) == H5T_SGN_NONE) {
+    out.volume = read_samples<std::uint8_t>(dataset.get(), H5T_NATIVE_UINT8, path, dims, name);
+  } else if (cls == H5T_INTEGER && size == 2 && H5Tget_sign(type.get()) == H5T_SGN_NONE) {
+    out.volume = read_samples<std::uint16_t>(dataset.get(), H5T_NATIVE_UINT16, path, dims, name);
+  } else if (cls == H5T_INTEGER || cls == H5T_FLOAT) {
+    // libhdf5 converts any numeric type to native float while reading.
+    out.volume = read_samples<float>(dataset.get(), H5T_NATIVE_FLOAT, path, dims, name);
+    out.warnings.push_back(io_detail::conversion_warning(path, what, out.stored_type));
+  } else {
+    fail(ErrorCategory::unsupported, path,
+         what + " has type " + out.stored_type +
+             "; expected numbers (float32, uint8 and uint16 are kept, other numeric types "
+             "are converted to float32)");
+  }
+
+  std::vector<double> size_um;
+  if (read_attribute(dataset.get(), path, name, "element_size_um", size_um)) {
+    if (size_um.size() == 3) {
+      out.spacing = io_detail::usable_spacing(path, what + " attribute element_size_um (x, y, z)",
+                                              size_um[2], size_um[1], size_um[0], out.warnings);
+      out.spacing_from_file = true;
+    } else {
+      out.warnings.push_back(path.string() + ": " + what + " attribute element_size_um has " +
+                             std::to_string(size_um.size()) +
+                             " values; expected 3 (z, y, x); using spacing 1, 1, 1");
+    }
+  }
+  return out;
+}
+
+hid_t file_type_of(SampleType type) {
+  switch (type) {
+    case SampleType::float32:
+      return H5T_IEEE_F32LE;
+    case SampleType::uint16:
+      return H5T_STD_U16LE;
+    case SampleType::uint8:
+      return H5T_STD_U8LE;
+  }
+  return H5T_IEEE_F32LE;
+}
+
+hid_t memory_type_of(SampleType type) {
+  switch (type) {
+    case SampleType::float32:
+      return H5T_NATIVE_FLOAT;
+    case SampleType::uint16:
+      return H5T_NATIVE_UINT16;
+    case SampleType::uint8:
+      return H5T_NATIVE_UINT8;
+  }
+  return H5T_NATIVE_FLOAT;
+}
+
+void check_dataset_name(const fs::path& path, const std::string& name) {
+  if (name.empty() || name == "/") {
+    fail(ErrorCategory::invalid_argument, path, "dataset name \"" + name + "\" is empty");
+  }
+  if (name.back() == '/' || name.find("//") != std::string::npos) {
+    fail(ErrorCategory::invalid_argument, path,
+         "dataset name \"" + name + "\" has an empty path component");
+  }
+}
+
+void check_spacing(const fs::path& path, const std::string& name, const Vec3& s) {
+  for (float v : {s.x, s.y, s.z}) {
+    if (!(std::isfinite(v) && v > 0.0f)) {
+      fail(ErrorCategory::invalid_argument, path,
+           "spacing of dataset \"" + name + "\" must be finite and > 0 on every axis");
+    }
+  }
+}
+
+// Adds one dataset (replacing a dataset of the same name) to an open file.
+void add_dataset(hid_t file, const fs::path& path, const std::string& dataset_name,
+                 const Volume& volume, const Vec3* spacing) {
+  const std::string name = absolute_name(dataset_name);
+  check_dataset_name(path, name);
+  if (spacing != nullptr) check_spacing(path, name, *spacing);
+  if (H5Lexists(file, name.c_str(), H5P_DEFAULT) > 0) {
+    // The old data's space is not reclaimed (HDF5 cannot shrink files); h5repack can.
+    if (H5Ldelete(file, name.c_str(), H5P_DEFAULT) < 0) {
+      fail_hdf5(path, "cannot replace dataset \"" + name + "\"");
+    }
+  }
+  H5Eclear2(H5E_DEFAULT);
+  const Dims d = volume.dims();
+  const hsize_t shape[3] = {d.z, d.y, d.x};
+  Id space(H5Screate_simple(3, shape, nullptr), H5Sclose);
+  Id link_props(H5Pcreate(H5P_LINK_CREATE), H5Pclose);
+  if (!space.valid() || !link_props.valid() ||
+      H5Pset_create_intermediate_group(link_props.get(), 1) < 0) {
+    fail_hdf5(path, "cannot prepare dataset \"" + name + "\"");
+  }
+  Id dataset(H5Dcreate2(file, name.c_str(), file_type_of(volume.type()), space.get(),
+                        link_props.get(), H5P_DEFAULT, H5P_DEFAULT),
+             H5Dclose);
+  if (!dataset.valid()) fail_hdf5(path, "cannot create dataset \"" + name + "\"");
+  if (H5Dwrite(dataset.get(), memory_type_of(volume.type()), H5S_ALL, H5S_ALL, H5P_DEFAULT,
+               volume.data()) < 0) {
+    fail_hdf5(path, "cannot write dataset \"" + name + "\"");
+  }
+  if (spacing != nullptr) {
+    const hsize_t three = 3;
+    const float zyx[3] = {spacing->z, spacing->y, spacing->x};
+    Id attr_space(H5Screate_simple(1, &three, nullptr), H5Sclose);
+    Id attr(H5Acreate2(dataset.get(), "element_size_um", H5T_IEEE_F32LE, attr_space.get(),
+                       H5P_DEFAULT, H5P_DEFAULT),
+            H5Aclose);
+    if (!attr.valid() || H5Awrite(attr.get(), H5T_NATIVE_FLOAT, zyx) < 0) {
+      fail_hdf5(path, "cannot write attribute element_size_um of \"" + name + "\"");
+    }
+  }
+  if (!dataset.close()) fail_hdf5(path, "cannot write dataset \"" + name + "\"");
+}
+
+void close_file(Id& file, const fs::path& path) {
+  if (!file.close()) fail_hdf5(path, "cannot finish writing");
+}
+
+}  // namespace
+
+bool have_hdf5() noexcept { return true; }
+
+LoadedVolume read_hdf5(const fs::path& path, const std::string& dataset) {
+  Hdf5Call call;
+  Id file = open_file(path);
+  return read_dataset(file.get(), path, dataset);
+}
+
+std::vector<double> read_hdf5_attribute(const fs::path& path, const std::string& object,
+                                        const std::string& name) {
+  Hdf5Call call;
+  Id file = open_file(path);
+  Id obj = open_object(file.get(), path, object.empty() ? "/" : object, true);
+  std::vector<double> values;
+  if (!read_attribute(obj.get(), path, absolute_name(object), name, values)) {
+    fail(ErrorCategory::invalid_argument, path,
+         "\"" + absolute_name(object) + "\" has no attribute \"" + name + "\"");
+  }
+  return values;
+}
+
+std::vector<std::string> list_hdf5_datasets(const fs::path& path) {
+  Hdf5Call call;
+  Id file = open_file(path);
+  return datasets_in(file.get());
+}
+
+void write_hdf5(const fs::path& path, const std::string& dataset, const Volume& volume,
+                const Vec3* spacing_xyz) {
+  Hdf5Call call;
+  io_detail::TemporaryOutput out(path);
+  std::error_code ec;
+  Id file;
+  if (fs::exists(path, ec)) {
+    // Add to a copy, so a failure leaves the original as it was.
+    if (H5Fis_hdf5(path.string().c_str()) <= 0) {
+      fail(ErrorCategory::io, path, "exists and is not an HDF5 file; not adding a dataset to it");
+    }
+    fs::copy_file(path, out.temporary(), fs::copy_options::overwrite_existing, ec);
+    if (ec)
+      fail(ErrorCategory::io, path,
+           "cannot copy to " + out.temporary().string() + " (" + ec.message() + ")");
+    file = Id(H5Fopen(out.temporary().string().c_str(), H5F_ACC_RDWR, H5P_DEFAULT), H5Fclose);
+  } else {
+    file = Id(H5Fcreate(out.temporary().string().c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT),
+              H5Fclose);
+  }
+  if (!file.valid()) fail_hdf5(path, "cannot open for writing");
+  add_dataset(file.get(), path, dataset, volume, spacing_xyz);
+  close_file(file, path);
+  out.commit();
+}
+
+void write_hdf5(const fs::path& path, const std::vector<Hdf5Dataset>& datasets) {
+  Hdf5Call call;
+  io_detail::TemporaryOutput out(path);
+  Id file(H5Fcreate(out.temporary().string().c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT),
+          H5Fclose);
+  if (!file.valid()) fail_hdf5(path, "cannot create");
+  for (const Hdf5Dataset& d : datasets) {
+    add_dataset(file.get(), path, d.name, d.volume, d.spacing_xyz ? &*d.spacing_xyz : nullptr);
+  }
+  close_file(file, path);
+  out.commit();
+}
+
+}  // namespace volren
+
+#else  // !VOLREN_HAVE_HDF5
+
+namespace volren {
+
+bool have_hdf5() noexcept { return false; }
+
+LoadedVolume read_hdf5(const std::filesystem::path& path, const std::string&) {
+  io_detail::throw_format_unavailable(path, "HDF5", "libhdf5-dev");
+}
+std::vector<double> read_hdf5_attribute(const std::filesystem::path& path, const std::string&,
+                                        const std::string&) {
+  io_detail::throw_format_unavailable(path, "HDF5", "libhdf5-dev");
+}
+std::vector<std::string> list_hdf5_datasets(const std::filesystem::path& path) {
+  io_detail::throw_format_unavailable(path, "HDF5", "libhdf5-dev");
+}
+void write_hdf5(const std::filesystem::path& path, const std::string&, const Volume&, const Vec3*) {
+  io_detail::throw_format_unavailable(path, "HDF5", "libhdf5-dev");
+}
+void write_hdf5(const std::filesystem::path& path, const std::vector<Hdf5Dataset>&) {
+  io_detail::throw_format_unavailable(path, "HDF5", "libhdf5-dev");
+}
+
+}  // namespace volren
+
+#endif

@@ -1,0 +1,572 @@
+// Movies: MP4 through libavformat/libavcodec (H.264, yuv420p) and numbered PNG sequences.
+//
+// The MP4 goes to `<name>.tmp-<pid>` and is renamed over the target only after the trailer is
+// written, like the other writers (src/io/atomic_file.hpp); the MP4 muxer seeks back to patch
+// sizes, so the file is opened by libavformat itself rather than through AtomicFile.
+//
+// Encoder choice: libx264 by name, then whatever libavcodec registers for H.264 (hardware
+// encoders fail to open without their device and are skipped), and MPEG-4 Part 2 only when no
+// H.264 encoder opens -- encoder() says which one was used so front ends can tell the user.
+//
+// Colour: RGB in [0, 1] -> RGB24 -> yuv420p with BT.709 coefficients, limited range, tagged in
+// the stream so players convert back with the same matrix.
+//
+// libav logs to stderr by default; the library never prints, so a log callback keeps only the
+// last error message, which goes into the Error thrown for the failing call.
+#include "volren/movie.hpp"
+
+#include <png.h>
+
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+#include <csetjmp>
+#include <cstdint>
+#include <cstdio>
+#include <cstring>
+#include <string>
+#include <system_error>
+#include <vector>
+
+#include "io/atomic_file.hpp"
+#include "volren/error.hpp"
+#include "volren/image_ops.hpp"
+
+#if defined(VOLREN_HAVE_LIBAV)
+extern "C" {
+#include <libavcodec/avcodec.h>
+#include <libavformat/avformat.h>
+#include <libavutil/imgutils.h>
+#include <libavutil/log.h>
+#include <libavutil/opt.h>
+#include <libswscale/swscale.h>
+}
+#include <cstdarg>
+#include <mutex>
+#endif
+
+#if defined(_WIN32)
+#include <process.h>
+#define VOLREN_GETPID _getpid
+#else
+#include <unistd.h>
+#define VOLREN_GETPID getpid
+#endif
+
+namespace volren {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+[[noreturn]] void fail_io(const fs::path& path, const std::string& rule) {
+  throw Error(ErrorCategory::io, path.string(), rule);
+}
+
+[[noreturn]] void fail_argument(const std::string& argument, const std::string& rule) {
+  throw Error(ErrorCategory::invalid_argument, argument, rule);
+}
+
+std::string lower_extension(const fs::path& path) {
+  std::string ext = path.extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  return ext;
+}
+
+/// A parsed "%d" / "%0Nd" / "%Nd" in a file name: where it is and how wide the number is.
+struct Pattern {
+  std::size_t begin = 0;  ///< index of '%'
+  std::size_t end = 0;    ///< one past 'd'
+  int width = 0;
+  bool zero_pad = false;
+};
+
+/// The single integer conversion of `name`, or false when it has none or anything else with '%'.
+bool parse_pattern(const std::string& name, Pattern& out) {
+  const std::size_t pct = name.find('%');
+  if (pct == std::string::npos || name.find('%', pct + 1) != std::string::npos) return false;
+  std::size_t i = pct + 1;
+  Pattern p;
+  p.begin = pct;
+  if (i < name.size() && name[i] == '0') {
+    p.zero_pad = true;
+    ++i;
+  }
+  const std::size_t digits = i;
+  while (i < name.size() && std::isdigit(static_cast<unsigned char>(name[i])) && i - digits < 2) {
+    p.width = p.width * 10 + (name[i] - '0');
+    ++i;
+  }
+  if (i >= name.size() || name[i] != 'd') return false;
+  p.end = i + 1;
+  out = p;
+  return true;
+}
+
+// --- 8-bit PNG without normalization (libpng, errors through longjmp) ---
+
+struct PngSink {
+  std::vector<unsigned char>* bytes = nullptr;
+  char message[256] = {};
+};
+
+void on_png_error(png_structp png, png_const_charp message) {
+  auto* sink = static_cast<PngSink*>(png_get_error_ptr(png));
+  std::snprintf(sink->message, sizeof sink->message, "%s", message ? message : "libpng error");
+  png_longjmp(png, 1);
+}
+
+void on_png_warning(png_structp, png_const_charp) {}
+
+void on_png_write(png_structp png, png_bytep data, png_size_t length) {
+  auto* sink = static_cast<PngSink*>(png_get_io_ptr(png));
+  try {
+    sink->bytes->insert(sink->bytes->end(), data, data + length);
+  } catch (...) {
+    png_error(png, "out of memory while encoding");
+  }
+}
+
+void on_png_flush(png_structp) {}
+
+// Everything the longjmp crosses is plain data owned by the caller.
+bool encode_png(PngSink& sink, int width, int height, png_bytep* rows) {
+  png_structp png =
+      png_create_write_struct(PNG_LIBPNG_VER_STRING, &sink, on_png_error, on_png_warning);
+  if (png == nullptr) return false;
+  png_infop info = png_create_info_struct(png);
+  if (info == nullptr) {
+    png_destroy_write_struct(&png, nullptr);
+    return false;
+  }
+  if (setjmp(png_jmpbuf(png))) {
+    png_destroy_write_struct(&png, &info);
+    return false;
+  }
+  png_set_write_fn(png, &sink, on_png_write, on_png_flush);
+  png_set_IHDR(png, info, static_cast<png_uint_32>(width), static_cast<png_uint_32>(height), 8,
+               PNG_COLOR_TYPE_RGB, PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT,
+               PNG_FILTER_TYPE_DEFAULT);
+  png_write_info(png, info);
+  png_write_image(png, rows);
+  png_write_end(png, info);
+  png_destroy_write_struct(&png, &info);
+  return true;
+}
+
+inline std::uint8_t to_byte(float v) {
+  const float c = std::isnan(v) ? 0.0f : std::clamp(v, 0.0f, 1.0f);
+  return static_cast<std::uint8_t>(std::lround(c * 255.0f));
+}
+
+/// RGB24 of `image` in a (padded_w x padded_h) buffer; extra columns and rows repeat the edge.
+void to_rgb24(const Image& image, int padded_w, int padded_h, std::vector<std::uint8_t>& out) {
+  out.resize(static_cast<std::size_t>(padded_w) * padded_h * 3);
+  for (int y = 0; y < padded_h; ++y) {
+    const int sy = std::min(y, image.height - 1);
+    std::uint8_t* row = out.data() + static_cast<std::size_t>(y) * padded_w * 3;
+    for (int x = 0; x < padded_w; ++x) {
+      const float* p = image.pixel(std::min(x, image.width - 1), sy);
+      row[3 * x + 0] = to_byte(p[0]);
+      row[3 * x + 1] = to_byte(p[1]);
+      row[3 * x + 2] = to_byte(p[2]);
+    }
+  }
+}
+
+#if defined(VOLREN_HAVE_LIBAV)
+
+thread_local std::string t_last_av_error;
+
+void av_log_to_string(void*, int level, const char* format, va_list args) {
+  if (level > AV_LOG_ERROR) return;
+  char line[512];
+  std::vsnprintf(line, sizeof line, format, args);
+  std::string s = line;
+  while (!s.empty() && (s.back() == '\n' || s.back() == '\r')) s.pop_back();
+  if (!s.empty()) t_last_av_error = s;
+}
+
+void quiet_libav() {
+  static std::once_flag once;
+  std::call_once(once, [] { av_log_set_callback(av_log_to_string); });
+}
+
+std::string av_message(int code) {
+  char buf[AV_ERROR_MAX_STRING_SIZE] = {};
+  av_strerror(code, buf, sizeof buf);
+  std::string s = buf;
+  if (!t_last_av_error.empty()) s += " (" + t_last_av_error + ")";
+  return s;
+}
+
+#endif
+
+}  // namespace
+
+void write_display_png(const fs::path& path, const Image& image) {
+  validate_image(image);
+  const int w = image.width;
+  const int h = image.height;
+  std::vector<std::uint8_t> pixels;
+  to_rgb24(image, w, h, pixels);
+  std::vector<png_bytep> rows(static_cast<std::size_t>(h));
+  for (int y = 0; y < h; ++y) rows[y] = pixels.data() + static_cast<std::size_t>(y) * w * 3;
+  std::vector<unsigned char> encoded;
+  PngSink sink;
+  sink.bytes = &encoded;
+  if (!encode_png(sink, w, h, rows.data())) {
+    fail_io(path, std::string("PNG encoding failed: ") +
+                      (sink.message[0] != '\0' ? sink.message : "cannot create the encoder"));
+  }
+  io_detail::AtomicFile file(path);
+  file.write(encoded.data(), encoded.size());
+  file.commit();
+}
+
+struct MovieWriter::Impl {
+  fs::path path;
+  int width = 0;
+  int height = 0;
+  MovieOptions options;
+  int frames = 0;
+  bool closed = false;
+  bool sequence = false;
+  int padded_w = 0;
+  int padded_h = 0;
+  std::string encoder_name;
+  std::vector<std::uint8_t> rgb;
+
+#if defined(VOLREN_HAVE_LIBAV)
+  fs::path temporary;
+  AVFormatContext* format = nullptr;
+  AVCodecContext* codec = nullptr;
+  AVStream* stream = nullptr;
+  AVFrame* frame = nullptr;
+  AVPacket* packet = nullptr;
+  SwsContext* sws = nullptr;
+  bool file_open = false;
+
+  ~Impl() { release(true); }
+
+  /// Frees everything; removes the temporary unless it became the target.
+  void release(bool remove_temporary) {
+    if (sws != nullptr) sws_freeContext(sws);
+    sws = nullptr;
+    av_frame_free(&frame);
+    av_packet_free(&packet);
+    avcodec_free_context(&codec);
+    if (format != nullptr) {
+      if (file_open) avio_closep(&format->pb);
+      file_open = false;
+      avformat_free_context(format);
+      format = nullptr;
+    }
+    if (remove_temporary && !temporary.empty()) {
+      std::error_code ignored;
+      fs::remove(temporary, ignored);
+    }
+  }
+
+  [[noreturn]] void fail_av(const std::string& call, int code) {
+    const std::string message = call + " failed: " + av_message(code);
+    release(true);
+    closed = true;
+    fail_io(path, message);
+  }
+
+  [[noreturn]] void fail_plain(const std::string& message) {
+    release(true);
+    closed = true;
+    fail_io(path, message);
+  }
+
+  /// A context for `c` opened with our settings, or nullptr (with `error` set) when it won't open.
+  AVCodecContext* try_open(const AVCodec* c, std::string& error) {
+    AVCodecContext* ctx = avcodec_alloc_context3(c);
+    if (ctx == nullptr) {
+      error = "avcodec_alloc_context3 failed";
+      return nullptr;
+    }
+    const AVRational rate = av_d2q(options.fps, 1000000);
+    ctx->width = padded_w;
+    ctx->height = padded_h;
+    ctx->pix_fmt = AV_PIX_FMT_YUV420P;
+    ctx->framerate = rate;
+    ctx->time_base = av_inv_q(rate);
+    ctx->gop_size = std::max(1, static_cast<int>(std::lround(options.fps)) * 2);
+    ctx->color_range = AVCOL_RANGE_MPEG;
+    ctx->colorspace = AVCOL_SPC_BT709;
+    ctx->color_primaries = AVCOL_PRI_BT709;
+    ctx->color_trc = AVCOL_TRC_IEC61966_2_1;
+    if (format->oformat->flags & AVFMT_GLOBALHEADER) ctx->flags |= AV_CODEC_FLAG_GLOBAL_HEADER;
+    AVDictionary* opts = nullptr;
+    if (std::strcmp(c->name, "libx264") == 0) {
+      av_dict_set(&opts, "crf", std::to_string(options.crf).c_str(), 0);
+      av_dict_set(&opts, "preset", "medium", 0);
+    } else {
+      // Other encoders have no crf; a generous bit rate keeps thin structures visible.
+      ctx->bit_rate =
+          std::max<std::int64_t>(2000000, static_cast<std::int64_t>(padded_w) * padded_h * 4 *
+                                              static_cast<std::int64_t>(std::ceil(options.fps)));
+    }
+    t_last_av_error.clear();
+    const int rc = avcodec_open2(ctx, c, &opts);
+    av_dict_free(&opts);
+    if (rc < 0) {
+      error = std::string(c->name) + ": " + av_message(rc);
+      avcodec_free_context(&ctx);
+      return nullptr;
+    }
+    return ctx;
+  }
+
+  void open_mp4() {
+    quiet_libav();
+    temporary = path;
+    temporary += ".tmp-" + std::to_string(static_cast<long long>(VOLREN_GETPID()));
+    const std::string tmp = temporary.string();
+    t_last_av_error.clear();
+    int rc = avformat_alloc_output_context2(&format, nullptr, "mp4", tmp.c_str());
+    if (rc < 0 || format == nullptr) fail_av("avformat_alloc_output_context2", rc);
+
+    std::vector<const AVCodec*> candidates;
+    if (const AVCodec* x264 = avcodec_find_encoder_by_name("libx264")) candidates.push_back(x264);
+    if (const AVCodec* h264 = avcodec_find_encoder(AV_CODEC_ID_H264)) {
+      if (std::find(candidates.begin(), candidates.end(), h264) == candidates.end()) {
+        candidates.push_back(h264);
+      }
+    }
+    std::string errors;
+    for (const AVCodec* c : candidates) {
+      std::string error;
+      codec = try_open(c, error);
+      if (codec != nullptr) break;
+      errors += (errors.empty() ? "" : "; ") + error;
+    }
+    if (codec == nullptr) {
+      // No H.264 encoder opens: MPEG-4 Part 2 plays nearly everywhere and ships with libavcodec.
+      if (const AVCodec* mpeg4 = avcodec_find_encoder(AV_CODEC_ID_MPEG4)) {
+        std::string error;
+        codec = try_open(mpeg4, error);
+        if (codec == nullptr) errors += (errors.empty() ? "" : "; ") + error;
+      }
+    }
+    if (codec == nullptr) {
+      fail_plain("no H.264 or MPEG-4 encoder could be opened" +
+                 (errors.empty() ? std::string() : " (" + errors + ")"));
+    }
+    encoder_name = codec->codec->name;
+
+    stream = avformat_new_stream(format, nullptr);
+    if (stream == nullptr) fail_plain("avformat_new_stream failed");
+    stream->time_base = codec->time_base;
+    stream->avg_frame_rate = codec->framerate;
+    rc = avcodec_parameters_from_context(stream->codecpar, codec);
+    if (rc < 0) fail_av("avcodec_parameters_from_context", rc);
+
+    frame = av_frame_alloc();
+    packet = av_packet_alloc();
+    if (frame == nullptr || packet == nullptr) fail_plain("cannot allocate frame buffers");
+    frame->format = codec->pix_fmt;
+    frame->width = padded_w;
+    frame->height = padded_h;
+    frame->color_range = codec->color_range;
+    frame->colorspace = codec->colorspace;
+    frame->color_primaries = codec->color_primaries;
+    frame->color_trc = codec->color_trc;
+    rc = av_frame_get_buffer(frame, 0);
+    if (rc < 0) fail_av("av_frame_get_buffer", rc);
+
+    sws =
+        sws_getContext(padded_w, padded_h, AV_PIX_FMT_RGB24, padded_w, padded_h, AV_PIX_FMT_YUV420P,
+                       SWS_BICUBIC | SWS_ACCURATE_RND, nullptr, nullptr, nullptr);
+    if (sws == nullptr) fail_plain("sws_getContext (RGB24 -> yuv420p) failed");
+    const int* bt709 = sws_getCoefficients(SWS_CS_ITU709);
+    // RGB input is full range; the output is limited ("MPEG") range as tagged above.
+    rc = sws_setColorspaceDetails(sws, bt709, 1, bt709, 0, 0, 1 << 16, 1 << 16);
+    if (rc < 0) fail_av("sws_setColorspaceDetails", rc);
+
+    t_last_av_error.clear();
+    rc = avio_open(&format->pb, tmp.c_str(), AVIO_FLAG_WRITE);
+    if (rc < 0) fail_av("avio_open (" + tmp + ")", rc);
+    file_open = true;
+    rc = avformat_write_header(format, nullptr);
+    if (rc < 0) fail_av("avformat_write_header", rc);
+  }
+
+  /// Sends `f` (nullptr = flush) and writes every packet the encoder returns.
+  void encode(AVFrame* f) {
+    t_last_av_error.clear();
+    int rc = avcodec_send_frame(codec, f);
+    if (rc < 0) fail_av("avcodec_send_frame", rc);
+    for (;;) {
+      rc = avcodec_receive_packet(codec, packet);
+      if (rc == AVERROR(EAGAIN) || rc == AVERROR_EOF) return;
+      if (rc < 0) fail_av("avcodec_receive_packet", rc);
+      av_packet_rescale_ts(packet, codec->time_base, stream->time_base);
+      packet->stream_index = stream->index;
+      rc = av_interleaved_write_frame(format, packet);  // takes the packet's reference
+      if (rc < 0) fail_av("av_interleaved_write_frame", rc);
+    }
+  }
+
+  void add_mp4(const Image& image) {
+    to_rgb24(image, padded_w, padded_h, rgb);
+    int rc = av_frame_make_writable(frame);
+    if (rc < 0) fail_av("av_frame_make_writable", rc);
+    const std::uint8_t* src[1] = {rgb.data()};
+    const int stride[1] = {3 * padded_w};
+    sws_scale(sws, src, stride, 0, padded_h, frame->data, frame->linesize);
+    frame->pts = frames;
+    encode(frame);
+  }
+
+  void close_mp4() {
+    encode(nullptr);
+    t_last_av_error.clear();
+    int rc = av_write_trailer(format);
+    if (rc < 0) fail_av("av_write_trailer", rc);
+    rc = avio_closep(&format->pb);
+    file_open = false;
+    if (rc < 0) fail_av("avio_close", rc);
+    std::error_code ec;
+    fs::rename(temporary, path, ec);
+    if (ec) fail_plain("cannot rename " + temporary.string() + " to the target: " + ec.message());
+    temporary.clear();
+    release(false);
+  }
+#else
+  void open_mp4() {
+    throw Error(ErrorCategory::unsupported, path.string(),
+                "this build has no MP4 support (libavcodec/libavformat were not found when it was "
+                "configured); write a PNG sequence such as frame_%04d.png instead");
+  }
+  void add_mp4(const Image&) {}
+  void close_mp4() {}
+#endif
+};
+
+MovieWriter::MovieWriter(const fs::path& path, int width, int height, double fps)
+    : MovieWriter(path, width, height, MovieOptions{fps, 0, 18}) {}
+
+MovieWriter::MovieWriter(const fs::path& path, int width, int height, const MovieOptions& options)
+    : impl_(std::make_unique<Impl>()) {
+  if (width < 1 || height < 1) {
+    fail_argument("width", "movie frame size must be >= 1x1, got " + std::to_string(width) + "x" +
+                               std::to_string(height));
+  }
+  if (!std::isfinite(options.fps) || !(options.fps > 0.0) || options.fps > 1000.0) {
+    fail_argument("fps", "must be finite and in (0, 1000], got " + std::to_string(options.fps));
+  }
+  if (options.first_number < 0) {
+    fail_argument("first_number", "must be >= 0, got " + std::to_string(options.first_number));
+  }
+  if (options.crf < 0 || options.crf > 51) {
+    fail_argument("crf", "must be in [0, 51], got " + std::to_string(options.crf));
+  }
+  Impl& m = *impl_;
+  m.path = path;
+  m.width = width;
+  m.height = height;
+  m.options = options;
+  if (path.empty()) fail_io(path, "output file name is empty");
+  std::error_code ec;
+  if (fs::is_directory(path, ec)) fail_io(path, "is a directory, not a file");
+  const fs::path dir = path.parent_path();
+  if (!dir.empty() && !fs::is_directory(dir, ec)) {
+    fail_io(path, "cannot write: directory " + dir.string() + " does not exist");
+  }
+  if (is_sequence_pattern(path)) {
+    if (lower_extension(path) != ".png") {
+      fail_argument("path", "a numbered frame sequence must be PNG (e.g. frame_%04d.png), got " +
+                                path.string());
+    }
+    m.sequence = true;
+    m.encoder_name = "png";
+    m.padded_w = width;
+    m.padded_h = height;
+    return;
+  }
+  if (path.filename().string().find('%') != std::string::npos) {
+    fail_argument("path",
+                  "holds '%' but not one integer conversion such as %04d: " + path.string());
+  }
+  if (lower_extension(path) != ".mp4") {
+    fail_argument("path",
+                  "movies are .mp4 or a PNG pattern such as frame_%04d.png, got " + path.string());
+  }
+  m.padded_w = width + (width & 1);
+  m.padded_h = height + (height & 1);
+  m.open_mp4();
+}
+
+MovieWriter::~MovieWriter() = default;
+
+void MovieWriter::add_frame(const Image& frame) {
+  Impl& m = *impl_;
+  if (m.closed) fail_io(m.path, "add_frame after close (or after a failed write)");
+  validate_image(frame, "frame");
+  if (frame.width != m.width || frame.height != m.height) {
+    fail_argument("frame", "is " + std::to_string(frame.width) + "x" +
+                               std::to_string(frame.height) + " but the movie is " +
+                               std::to_string(m.width) + "x" + std::to_string(m.height));
+  }
+  if (m.sequence) {
+    write_display_png(sequence_path(m.path, m.options.first_number + m.frames), frame);
+  } else {
+    m.add_mp4(frame);
+  }
+  ++m.frames;
+}
+
+void MovieWriter::close() {
+  Impl& m = *impl_;
+  if (m.closed) return;
+  if (!m.sequence) {
+    if (m.frames == 0) {
+      m.closed = true;
+#if defined(VOLREN_HAVE_LIBAV)
+      m.release(true);
+#endif
+      fail_io(m.path, "a movie needs at least one frame; nothing was written");
+    }
+    m.close_mp4();
+  }
+  m.closed = true;
+}
+
+int MovieWriter::frames_written() const { return impl_->frames; }
+std::string MovieWriter::encoder() const { return impl_->encoder_name; }
+int MovieWriter::encoded_width() const { return impl_->padded_w; }
+int MovieWriter::encoded_height() const { return impl_->padded_h; }
+
+bool MovieWriter::is_sequence_pattern(const fs::path& path) {
+  Pattern p;
+  return parse_pattern(path.filename().string(), p);
+}
+
+fs::path MovieWriter::sequence_path(const fs::path& pattern, int number) {
+  const std::string name = pattern.filename().string();
+  Pattern p;
+  if (!parse_pattern(name, p)) {
+    fail_argument("pattern", "needs one integer conversion such as %04d, got " + name);
+  }
+  if (number < 0) fail_argument("number", "must be >= 0, got " + std::to_string(number));
+  std::string digits = std::to_string(number);
+  if (static_cast<int>(digits.size()) < p.width) {
+    digits.insert(0, static_cast<std::size_t>(p.width) - digits.size(), p.zero_pad ? '0' : ' ');
+  }
+  return pattern.parent_path() / (name.substr(0, p.begin) + digits + name.substr(p.end));
+}
+
+bool MovieWriter::mp4_supported() {
+#if defined(VOLREN_HAVE_LIBAV)
+  return true;
+#else
+  return false;
+#endif
+}
+
+}  // namespace volren

@@ -1,0 +1,535 @@
+// Scene-file masks, stereo, animation, output options and variants (see scene_animation.hpp).
+//
+// Keyframes are written per frame in the file (what changes at frame N) but interpolated per
+// property (volren::Animation's tracks): a property keyed in some keyframes and not in others is
+// interpolated between the keyframes that give it, so a fade of one factor does not need every
+// other value repeated.
+#include "io/scene_animation.hpp"
+
+#include <cmath>
+#include <cstdint>
+#include <initializer_list>
+#include <limits>
+#include <nlohmann/json.hpp>
+#include <set>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "volren/animation.hpp"
+#include "volren/error.hpp"
+#include "volren/stereo.hpp"
+
+namespace volren::scene_detail {
+
+namespace {
+
+using nlohmann::json;
+
+[[noreturn]] void fail(const std::string& path, const std::string& rule) {
+  throw Error(ErrorCategory::invalid_argument, path, rule);
+}
+
+std::string member(const std::string& path, std::string_view key) {
+  return path.empty() ? std::string(key) : path + "." + std::string(key);
+}
+
+std::string element(const std::string& path, std::size_t i) {
+  return path + "[" + std::to_string(i) + "]";
+}
+
+std::string got(const json& j) { return std::string("got ") + j.type_name(); }
+
+const json& object_at(const json& j, const std::string& path) {
+  if (!j.is_object()) fail(path, "expected an object, " + got(j));
+  return j;
+}
+
+void check_keys(const json& obj, const std::string& path,
+                std::initializer_list<std::string_view> allowed) {
+  for (const auto& item : obj.items()) {
+    bool known = false;
+    for (std::string_view a : allowed) known = known || item.key() == a;
+    if (!known) {
+      std::string names;
+      for (std::string_view a : allowed) names += (names.empty() ? "" : ", ") + std::string(a);
+      fail(member(path, item.key()), "unknown key; expected one of: " + names);
+    }
+  }
+}
+
+const json* find(const json& obj, std::string_view key) {
+  const auto it = obj.find(key);
+  return it == obj.end() ? nullptr : &*it;
+}
+
+const json& require(const json& obj, const std::string& path, std::string_view key) {
+  const json* j = find(obj, key);
+  if (j == nullptr) fail(member(path, key), "required key is missing");
+  return *j;
+}
+
+double number(const json& j, const std::string& path) {
+  if (!j.is_number()) fail(path, "expected a number, " + got(j));
+  const double v = j.get<double>();
+  if (!std::isfinite(v)) fail(path, "must be finite");
+  return v;
+}
+
+float finite_float(const json& j, const std::string& path) {
+  const double v = number(j, path);
+  if (std::abs(v) > std::numeric_limits<float>::max()) fail(path, "is outside the float range");
+  return static_cast<float>(v);
+}
+
+int integer(const json& j, const std::string& path, std::int64_t lo, std::int64_t hi) {
+  if (!j.is_number_integer()) fail(path, "expected an integer, " + got(j));
+  const bool in_range = j.is_number_unsigned()
+                            ? j.get<std::uint64_t>() <= static_cast<std::uint64_t>(hi) &&
+                                  static_cast<std::int64_t>(j.get<std::uint64_t>()) >= lo
+                            : j.get<std::int64_t>() >= lo && j.get<std::int64_t>() <= hi;
+  if (!in_range) {
+    fail(path,
+         "must be in [" + std::to_string(lo) + ", " + std::to_string(hi) + "], got " + j.dump());
+  }
+  return static_cast<int>(j.get<std::int64_t>());
+}
+
+bool boolean(const json& j, const std::string& path) {
+  if (!j.is_boolean()) fail(path, "expected true or false, " + got(j));
+  return j.get<bool>();
+}
+
+std::string string_at(const json& j, const std::string& path) {
+  if (!j.is_string()) fail(path, "expected a string, " + got(j));
+  return j.get<std::string>();
+}
+
+const json& array_at(const json& j, const std::string& path, std::size_t size = 0) {
+  if (!j.is_array()) fail(path, "expected an array, " + got(j));
+  if (size != 0 && j.size() != size) {
+    fail(path, "expected " + std::to_string(size) + " elements, got " + std::to_string(j.size()));
+  }
+  return j;
+}
+
+Vec3 vec3(const json& j, const std::string& path) {
+  array_at(j, path, 3);
+  return {finite_float(j[0], element(path, 0)), finite_float(j[1], element(path, 1)),
+          finite_float(j[2], element(path, 2))};
+}
+
+float opacity_threshold(const json& j, const std::string& path) {
+  const float tau = finite_float(j, path);
+  if (!(tau > 0.0f && tau <= 1.0f)) fail(path, "must be in (0, 1], got " + j.dump());
+  return tau;
+}
+
+/// {"emission": f, "absorption": f, "reflection": f}, each optional, onto `factors`.
+void parse_factors(const json& j, const std::string& path, Factors& factors) {
+  object_at(j, path);
+  check_keys(j, path, {"emission", "absorption", "reflection"});
+  if (const json* f = find(j, "emission"))
+    factors.emission = finite_float(*f, member(path, "emission"));
+  if (const json* f = find(j, "absorption")) {
+    factors.absorption = finite_float(*f, member(path, "absorption"));
+  }
+  if (const json* f = find(j, "reflection")) {
+    factors.reflection = finite_float(*f, member(path, "reflection"));
+  }
+}
+
+const Volume& volume_ref(const json& j, const std::string& path,
+                         const std::map<std::string, Volume>& volumes) {
+  const std::string name = string_at(j, path);
+  const auto it = volumes.find(name);
+  if (it == volumes.end()) fail(path, "unknown volume \"" + name + "\"");
+  return it->second;
+}
+
+// --- masks ---
+
+/// A half-space as a ramp volume: voxel i of n along the axis holds (i + 0.5)/n, so the SPEC §2
+/// trilinear sample at box coordinate q is q itself (for q in [0.5/n, 1 - 0.5/n]) and
+/// "sample > q0" is the half-space q > q0.
+constexpr std::size_t kRampVoxels = 256;
+
+Mask half_space(const json& j, const std::string& path) {
+  object_at(j, path);
+  check_keys(j, path, {"axis", "side", "at"});
+  const std::string axis_path = member(path, "axis");
+  const std::string axis = string_at(require(j, path, "axis"), axis_path);
+  if (axis != "x" && axis != "y" && axis != "z") {
+    fail(axis_path, "must be \"x\", \"y\" or \"z\", got \"" + axis + "\"");
+  }
+  bool positive = true;
+  if (const json* s = find(j, "side")) {
+    const std::string side = string_at(*s, member(path, "side"));
+    if (side != "+" && side != "-") {
+      fail(member(path, "side"), "must be \"+\" or \"-\", got \"" + side + "\"");
+    }
+    positive = side == "+";
+  }
+  double at = 0.0;
+  if (const json* a = find(j, "at")) {
+    at = number(*a, member(path, "at"));
+    if (at < -1.0 || at > 1.0) {
+      fail(member(path, "at"), "is in box units and must be in [-1, 1], got " + a->dump());
+    }
+  }
+  Dims dims{1, 1, 1};
+  (axis == "x" ? dims.x : axis == "y" ? dims.y : dims.z) = kRampVoxels;
+  std::vector<float> ramp(kRampVoxels);
+  for (std::size_t i = 0; i < kRampVoxels; ++i) {
+    const float q = static_cast<float>((static_cast<double>(i) + 0.5) / kRampVoxels);
+    ramp[i] = positive ? q : 1.0f - q;
+  }
+  const double q0 = 0.5 * (at + 1.0);
+  return Mask::threshold(Volume::from_vector(dims, std::move(ramp)),
+                         static_cast<float>(positive ? q0 : 1.0 - q0));
+}
+
+class MaskBuilder {
+ public:
+  MaskBuilder(const json& defs, const std::map<std::string, Volume>& volumes)
+      : defs_(defs), volumes_(volumes) {}
+
+  /// The named mask, built (once) from its definition.
+  const Mask& named(const std::string& name, const std::string& ref_path) {
+    if (const auto it = built_.find(name); it != built_.end()) return it->second;
+    const auto def = defs_.find(name);
+    if (def == defs_.end()) {
+      std::string declared;
+      for (const auto& item : defs_.items())
+        declared += (declared.empty() ? "" : ", ") + item.key();
+      fail(ref_path, "unknown mask \"" + name + "\" (declared: " +
+                         (declared.empty() ? std::string("none") : declared) + ")");
+    }
+    if (!building_.insert(name).second) fail(ref_path, "mask \"" + name + "\" refers to itself");
+    Mask m = expression(*def, member("masks", name));
+    building_.erase(name);
+    return built_.emplace(name, std::move(m)).first->second;
+  }
+
+  /// A name (string) or an inline expression (object).
+  Mask operand(const json& j, const std::string& path) {
+    if (j.is_string()) return named(j.get<std::string>(), path);
+    if (j.is_object()) return expression(j, path);
+    fail(path, "expected a mask name or a mask object, " + got(j));
+  }
+
+  Mask expression(const json& j, const std::string& path) {
+    object_at(j, path);
+    if (j.size() != 1) {
+      fail(path, "a mask is exactly one of: threshold, half_space, union, intersect, subtract");
+    }
+    check_keys(j, path, {"threshold", "half_space", "union", "intersect", "subtract"});
+    const std::string key = j.begin().key();
+    const json& value = j.begin().value();
+    const std::string at = member(path, key);
+    if (key == "threshold") {
+      object_at(value, at);
+      check_keys(value, at, {"volume", "above"});
+      const Volume& v = volume_ref(require(value, at, "volume"), member(at, "volume"), volumes_);
+      float above = 0.5f;
+      if (const json* a = find(value, "above")) above = finite_float(*a, member(at, "above"));
+      return Mask::threshold(v, above);
+    }
+    if (key == "half_space") return half_space(value, at);
+    array_at(value, at);
+    if (value.size() < 2) fail(at, "needs at least 2 masks, got " + std::to_string(value.size()));
+    Mask m = operand(value[0], element(at, 0));
+    for (std::size_t i = 1; i < value.size(); ++i) {
+      const Mask rhs = operand(value[i], element(at, i));
+      try {
+        m = key == "union" ? m.unite(rhs) : key == "intersect" ? m.intersect(rhs) : m.subtract(rhs);
+      } catch (const Error& e) {
+        fail(at, e.what());
+      }
+    }
+    return m;
+  }
+
+  std::map<std::string, Mask> take() { return std::move(built_); }
+
+ private:
+  const json& defs_;
+  const std::map<std::string, Volume>& volumes_;
+  std::map<std::string, Mask> built_;
+  std::set<std::string> building_;
+};
+
+// --- stereo, output ---
+
+StereoOptions parse_stereo(const json& j, const Camera& camera) {
+  const std::string path = "stereo";
+  object_at(j, path);
+  check_keys(j, path, {"mode", "x_offset"});
+  StereoOptions s;
+  if (const json* m = find(j, "mode")) {
+    const std::string mode = string_at(*m, "stereo.mode");
+    if (mode == "anaglyph") {
+      s.mode = StereoMode::anaglyph;
+    } else if (mode == "side_by_side") {
+      s.mode = StereoMode::side_by_side;
+    } else {
+      fail("stereo.mode", "must be \"anaglyph\" or \"side_by_side\", got \"" + mode + "\"");
+    }
+  }
+  if (const json* x = find(j, "x_offset")) {
+    s.x_offset = finite_float(*x, "stereo.x_offset");
+    if (s.x_offset < 0.0f) fail("stereo.x_offset", "must be >= 0, got " + x->dump());
+  }
+  if (camera.x_offset != 0.0f) {
+    fail("camera.x_offset",
+         "must be 0 when \"stereo\" is given (stereo.x_offset is the eye "
+         "separation; each eye is offset by half of it)");
+  }
+  return s;
+}
+
+OutputOptions parse_output(const json& j, bool animated) {
+  const std::string path = "output";
+  object_at(j, path);
+  check_keys(j, path, {"normalize", "sqrt", "gamma", "complement", "fps", "png_frames"});
+  OutputOptions o;
+  o.normalize = animated ? Normalization::sequence : Normalization::image;
+  if (const json* n = find(j, "normalize")) {
+    const std::string v = string_at(*n, "output.normalize");
+    if (v == "image") {
+      o.normalize = Normalization::image;
+    } else if (v == "sequence") {
+      o.normalize = Normalization::sequence;
+    } else if (v == "none") {
+      o.normalize = Normalization::none;
+    } else {
+      fail("output.normalize", "must be \"image\", \"sequence\" or \"none\", got \"" + v + "\"");
+    }
+  }
+  const json* sqrt_key = find(j, "sqrt");
+  const json* gamma_key = find(j, "gamma");
+  if (sqrt_key != nullptr && gamma_key != nullptr) {
+    fail("output.gamma", "give either \"sqrt\" or \"gamma\" (sqrt is gamma 0.5), not both");
+  }
+  if (sqrt_key != nullptr && boolean(*sqrt_key, "output.sqrt")) o.gamma = 0.5;
+  if (gamma_key != nullptr) {
+    o.gamma = number(*gamma_key, "output.gamma");
+    if (!(o.gamma > 0.0)) fail("output.gamma", "must be > 0, got " + gamma_key->dump());
+  }
+  if (const json* c = find(j, "complement")) o.complement = boolean(*c, "output.complement");
+  if (const json* f = find(j, "fps")) {
+    const double fps = number(*f, "output.fps");
+    if (!(fps > 0.0 && fps <= 1000.0)) fail("output.fps", "must be in (0, 1000], got " + f->dump());
+    o.fps = fps;
+  }
+  if (const json* p = find(j, "png_frames")) {
+    array_at(*p, "output.png_frames");
+    for (std::size_t i = 0; i < p->size(); ++i) {
+      o.png_frames.push_back(
+          integer((*p)[i], element("output.png_frames", i), 0, std::numeric_limits<int>::max()));
+    }
+  }
+  return o;
+}
+
+// --- animation ---
+
+int keyed_frame(const json& key, const std::string& path, int frames, int previous) {
+  const std::string at = member(path, "frame");
+  const int f = integer(require(key, path, "frame"), at, 0, std::numeric_limits<int>::max());
+  if (f >= frames) {
+    fail(at, "must be < animation.frames (" + std::to_string(frames) + "), got " +
+                 std::to_string(f) + " (frames are 0-based)");
+  }
+  if (f <= previous) {
+    fail(at, "keyframes must be in strictly increasing frame order, got " + std::to_string(f) +
+                 " after " + std::to_string(previous));
+  }
+  return f;
+}
+
+void parse_pass_key(const json& j, const std::string& path, int frame, const Pass& pass,
+                    PassAnimation& out) {
+  object_at(j, path);
+  check_keys(j, path, {"factors", "color", "opacity_threshold", "mask_factors"});
+  if (const json* f = find(j, "factors")) {
+    const std::string at = member(path, "factors");
+    object_at(*f, at);
+    check_keys(*f, at, {"emission", "absorption", "reflection"});
+    if (const json* v = find(*f, "emission")) {
+      out.emission.push_back({frame, finite_float(*v, member(at, "emission"))});
+    }
+    if (const json* v = find(*f, "absorption")) {
+      out.absorption.push_back({frame, finite_float(*v, member(at, "absorption"))});
+    }
+    if (const json* v = find(*f, "reflection")) {
+      out.reflection.push_back({frame, finite_float(*v, member(at, "reflection"))});
+    }
+  }
+  if (const json* c = find(j, "color"))
+    out.color.push_back({frame, vec3(*c, member(path, "color"))});
+  if (const json* t = find(j, "opacity_threshold")) {
+    out.opacity_threshold.push_back(
+        {frame, opacity_threshold(*t, member(path, "opacity_threshold"))});
+  }
+  if (const json* m = find(j, "mask_factors")) {
+    const std::string at = member(path, "mask_factors");
+    if (pass.masks.empty()) fail(at, "the pass has no \"mask\" whose factors could be keyed");
+    object_at(*m, at);
+    check_keys(*m, at, {"emission", "absorption", "reflection"});
+    if (const json* v = find(*m, "emission")) {
+      out.mask_emission.push_back({frame, finite_float(*v, member(at, "emission"))});
+    }
+    if (const json* v = find(*m, "absorption")) {
+      out.mask_absorption.push_back({frame, finite_float(*v, member(at, "absorption"))});
+    }
+    if (const json* v = find(*m, "reflection")) {
+      out.mask_reflection.push_back({frame, finite_float(*v, member(at, "reflection"))});
+    }
+  }
+}
+
+Mat3 parse_rotate_list(const json& j, const std::string& path) {
+  array_at(j, path);
+  Camera c;
+  for (std::size_t i = 0; i < j.size(); ++i) {
+    const std::string at = element(path, i);
+    const json& r = j[i];
+    if (!r.is_array() || r.size() != 3) fail(at, "expected [a, b, c] in degrees, got " + r.dump());
+    c.rotate(number(r[0], element(at, 0)), number(r[1], element(at, 1)),
+             number(r[2], element(at, 2)));
+  }
+  return c.rotation;
+}
+
+Animation parse_animation(const json& j, const Scene& scene) {
+  const std::string path = "animation";
+  object_at(j, path);
+  check_keys(j, path, {"frames", "fps", "rotate_per_frame", "keyframes", "camera_keyframes"});
+  Animation a;
+  a.frames = integer(require(j, path, "frames"), "animation.frames", 1, 1000000);
+  if (const json* f = find(j, "fps")) {
+    a.fps = number(*f, "animation.fps");
+    if (!(a.fps > 0.0 && a.fps <= 1000.0)) {
+      fail("animation.fps", "must be in (0, 1000], got " + f->dump());
+    }
+  }
+  if (const json* r = find(j, "rotate_per_frame")) {
+    a.rotate_per_frame = vec3(*r, "animation.rotate_per_frame");
+  }
+  if (const json* keys = find(j, "keyframes")) {
+    array_at(*keys, "animation.keyframes");
+    int previous = -1;
+    for (std::size_t k = 0; k < keys->size(); ++k) {
+      const std::string at = element("animation.keyframes", k);
+      const json& key = object_at((*keys)[k], at);
+      check_keys(key, at, {"frame", "passes"});
+      const int frame = keyed_frame(key, at, a.frames, previous);
+      previous = frame;
+      const json& passes = array_at(require(key, at, "passes"), member(at, "passes"));
+      if (passes.size() > scene.passes.size()) {
+        fail(member(at, "passes"), "has " + std::to_string(passes.size()) +
+                                       " entries but the scene has " +
+                                       std::to_string(scene.passes.size()) + " passes");
+      }
+      if (a.passes.size() < passes.size()) a.passes.resize(passes.size());
+      for (std::size_t p = 0; p < passes.size(); ++p) {
+        parse_pass_key(passes[p], element(member(at, "passes"), p), frame, scene.passes[p],
+                       a.passes[p]);
+      }
+    }
+  }
+  if (const json* keys = find(j, "camera_keyframes")) {
+    array_at(*keys, "animation.camera_keyframes");
+    int previous = -1;
+    for (std::size_t k = 0; k < keys->size(); ++k) {
+      const std::string at = element("animation.camera_keyframes", k);
+      const json& key = object_at((*keys)[k], at);
+      check_keys(key, at, {"frame", "rotate", "distance", "focal_length"});
+      const int frame = keyed_frame(key, at, a.frames, previous);
+      previous = frame;
+      if (const json* r = find(key, "rotate")) {
+        a.camera.rotation.push_back({frame, parse_rotate_list(*r, member(at, "rotate"))});
+      }
+      if (const json* d = find(key, "distance")) {
+        a.camera.distance.push_back({frame, finite_float(*d, member(at, "distance"))});
+      }
+      if (const json* f = find(key, "focal_length")) {
+        const float v = finite_float(*f, member(at, "focal_length"));
+        if (!(v > 0.0f)) fail(member(at, "focal_length"), "must be > 0, got " + f->dump());
+        a.camera.focal_length.push_back({frame, v});
+      }
+    }
+  }
+  try {
+    validate_animation(a, scene.passes);
+  } catch (const Error& e) {
+    fail("animation", e.what());  // a bug here: the checks above should have caught it
+  }
+  return a;
+}
+
+}  // namespace
+
+std::map<std::string, Mask> parse_masks(const json& j,
+                                        const std::map<std::string, Volume>& volumes) {
+  object_at(j, "masks");
+  MaskBuilder builder(j, volumes);
+  for (const auto& item : j.items()) {
+    if (item.key().empty()) fail("masks", "a mask name is empty");
+    builder.named(item.key(), member("masks", item.key()));
+  }
+  return builder.take();
+}
+
+MaskedFactors parse_pass_mask(const json& j, const std::string& path,
+                              const std::map<std::string, Mask>& masks,
+                              const std::map<std::string, Volume>& volumes) {
+  object_at(j, path);
+  check_keys(j, path, {"mask", "factors"});
+  MaskedFactors mf;
+  const std::string at = member(path, "mask");
+  const json& m = require(j, path, "mask");
+  if (m.is_string()) {
+    const auto it = masks.find(m.get<std::string>());
+    if (it == masks.end()) {
+      std::string declared;
+      for (const auto& [name, mask] : masks) declared += (declared.empty() ? "" : ", ") + name;
+      fail(at, "unknown mask \"" + m.get<std::string>() + "\" (declared in \"masks\": " +
+                   (declared.empty() ? std::string("none") : declared) + ")");
+    }
+    mf.mask = it->second;
+  } else if (m.is_object()) {
+    const json no_definitions = json::object();
+    MaskBuilder inline_builder(no_definitions, volumes);
+    mf.mask = inline_builder.expression(m, at);
+  } else {
+    fail(at, "expected a mask name or a mask object, " + got(m));
+  }
+  if (const json* f = find(j, "factors")) parse_factors(*f, member(path, "factors"), mf.factors);
+  return mf;
+}
+
+void parse_scene_extensions(const json& root, Scene& scene) {
+  if (const json* v = find(root, "stereo")) scene.stereo = parse_stereo(*v, scene.camera);
+  if (const json* v = find(root, "animation")) scene.animation = parse_animation(*v, scene);
+  scene.output.normalize = scene.animation ? Normalization::sequence : Normalization::image;
+  if (const json* v = find(root, "output")) {
+    scene.output = parse_output(*v, scene.animation.has_value());
+    for (std::size_t i = 0; i < scene.output.png_frames.size(); ++i) {
+      const std::string at = element("output.png_frames", i);
+      if (!scene.animation) fail(at, "png_frames needs an \"animation\"");
+      if (scene.output.png_frames[i] >= scene.animation->frames) {
+        fail(at, "must be < animation.frames (" + std::to_string(scene.animation->frames) +
+                     "), got " + std::to_string(scene.output.png_frames[i]));
+      }
+    }
+  }
+  if (const json* v = find(root, "variants")) {
+    // Applied by front ends before parsing (a JSON merge patch, RFC 7386); here only checked.
+    object_at(*v, "variants");
+    for (const auto& item : v->items()) object_at(item.value(), member("variants", item.key()));
+  }
+}
+
+}  // namespace volren::scene_detail

@@ -1,0 +1,233 @@
+// Scene-file volume entries for the file formats, and helpers the format readers share.
+#include "io/volume_sources.hpp"
+
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <sstream>
+#include <system_error>
+#include <utility>
+
+#include "volren/error.hpp"
+
+#if defined(_WIN32)
+#include <process.h>
+#define VOLREN_GETPID _getpid
+#else
+#include <unistd.h>
+#define VOLREN_GETPID getpid
+#endif
+
+namespace volren::io_detail {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+// ---- helpers shared by the readers and writers ---------------------------------------------
+
+TemporaryOutput::TemporaryOutput(fs::path target) : target_(std::move(target)) {
+  if (target_.empty()) throw Error(ErrorCategory::io, "path", "output file name is empty");
+  std::error_code ec;
+  if (fs::is_directory(target_, ec)) {
+    throw Error(ErrorCategory::io, target_.string(), "is a directory, not a file");
+  }
+  const fs::path dir = target_.parent_path();
+  if (!dir.empty() && !fs::is_directory(dir, ec)) {
+    throw Error(ErrorCategory::io, target_.string(),
+                "cannot write: directory " + dir.string() + " does not exist");
+  }
+  // A prefix, not a suffix: "v.nii.gz" must still end in ".nii.gz" for the library.
+  temporary_ = dir / (".tmp-" + std::to_string(static_cast<long long>(VOLREN_GETPID())) + "-" +
+                      target_.filename().string());
+}
+
+TemporaryOutput::~TemporaryOutput() {
+  if (!committed_) {
+    std::error_code ignored;
+    fs::remove(temporary_, ignored);
+  }
+}
+
+void TemporaryOutput::commit() {
+  std::error_code ec;
+  fs::rename(temporary_, target_, ec);
+  if (ec) {
+    throw Error(ErrorCategory::io, target_.string(),
+                "cannot rename " + temporary_.string() + " over it (" + ec.message() + ")");
+  }
+  committed_ = true;
+}
+
+std::string dims_text(const Dims& d) {
+  return std::to_string(d.x) + "x" + std::to_string(d.y) + "x" + std::to_string(d.z);
+}
+
+Dims checked_dims(const fs::path& file, std::size_t nx, std::size_t ny, std::size_t nz) {
+  const Dims dims{nx, ny, nz};
+  if (nx == 0 || ny == 0 || nz == 0) {
+    throw Error(ErrorCategory::invalid_argument, file.string(),
+                "has dims " + dims_text(dims) + "; every extent must be >= 1");
+  }
+  try {
+    (void)dims.count();
+  } catch (const Error&) {
+    throw Error(ErrorCategory::invalid_argument, file.string(),
+                "has dims " + dims_text(dims) + ", whose voxel count overflows");
+  }
+  return dims;
+}
+
+void throw_allocation_failure(const fs::path& file, std::size_t bytes) {
+  throw Error(ErrorCategory::out_of_host_memory, file.string(),
+              "cannot allocate " + std::to_string(bytes) + " bytes for its samples");
+}
+
+Vec3 usable_spacing(const fs::path& file, const std::string& source, double x, double y, double z,
+                    std::vector<std::string>& warnings) {
+  const auto ok = [](double v) {
+    return std::isfinite(v) && v > 0.0 &&
+           v <= static_cast<double>(std::numeric_limits<float>::max());
+  };
+  if (ok(x) && ok(y) && ok(z)) {
+    return {static_cast<float>(x), static_cast<float>(y), static_cast<float>(z)};
+  }
+  const auto text = [](double v) {
+    std::ostringstream s;
+    s << v;
+    return s.str();
+  };
+  warnings.push_back(file.string() + ": " + source + " (" + text(x) + ", " + text(y) + ", " +
+                     text(z) +
+                     ") is not a valid spacing (each must be finite and > 0); using "
+                     "spacing 1, 1, 1");
+  return {1.0f, 1.0f, 1.0f};
+}
+
+std::string conversion_warning(const fs::path& file, const std::string& what,
+                               const std::string& stored_type) {
+  return file.string() + ": " + what + " has " + stored_type +
+         " samples; converted to float32 (values kept as numbers, not normalized to [0, 1])";
+}
+
+void throw_format_unavailable(const fs::path& file, const char* format, const char* package) {
+  throw Error(ErrorCategory::unsupported, file.string(),
+              std::string("this volren was built without ") + format + " support (install " +
+                  package + " and reconfigure; see docs/formats.md)");
+}
+
+// ---- scene-file entries -----------------------------------------------------------------------
+
+namespace {
+
+[[noreturn]] void fail(const std::string& path, const std::string& rule) {
+  throw Error(ErrorCategory::invalid_argument, path, rule);
+}
+
+std::string member(const std::string& path, std::string_view key) {
+  return path + "." + std::string(key);
+}
+
+std::string element(const std::string& path, std::size_t i) {
+  return path + "[" + std::to_string(i) + "]";
+}
+
+std::string string_value(const json& j, const std::string& path) {
+  if (!j.is_string()) fail(path, std::string("expected a string, got ") + j.type_name());
+  return j.get<std::string>();
+}
+
+Dims dims_value(const json& j, const std::string& path) {
+  if (!j.is_array() || j.size() != 3) {
+    fail(path, "expected [x, y, z] (3 integers >= 1), got " + j.dump());
+  }
+  std::size_t d[3] = {};
+  for (std::size_t i = 0; i < 3; ++i) {
+    const json& v = j[i];
+    if (!v.is_number_unsigned() || v.get<std::uint64_t>() < 1 ||
+        v.get<std::uint64_t>() > (std::uint64_t{1} << 31)) {
+      fail(element(path, i), "must be an integer in [1, 2147483648], got " + v.dump());
+    }
+    d[i] = static_cast<std::size_t>(v.get<std::uint64_t>());
+  }
+  return {d[0], d[1], d[2]};
+}
+
+LoadedVolume read_entry(std::string_view kind, const fs::path& file, const json& j,
+                        const std::string& path) {
+  if (kind == "hdf5") {
+    std::string dataset;
+    if (const auto it = j.find("dataset"); it != j.end()) {
+      dataset = string_value(*it, member(path, "dataset"));
+      if (dataset.empty()) fail(member(path, "dataset"), "dataset name is empty");
+    } else {
+      // Convenient for single-dataset files (`volren lut OUT.h5`); ambiguous otherwise.
+      const std::vector<std::string> names = list_hdf5_datasets(file);
+      if (names.size() != 1) {
+        std::string listed;
+        for (const std::string& n : names) append_item(listed, ", ", n);
+        fail(member(path, "dataset"), "required key is missing: " + file.string() + " holds " +
+                                          std::to_string(names.size()) + " datasets" +
+                                          (listed.empty() ? std::string() : " (" + listed + ")"));
+      }
+      dataset = names.front();
+    }
+    return read_hdf5(file, dataset);
+  }
+  if (kind == "tiff") return read_tiff_stack(file);
+  if (kind == "nrrd") return read_nrrd(file);
+  return read_nifti(file);
+}
+
+}  // namespace
+
+bool is_file_volume_kind(std::string_view key) {
+  for (std::string_view k : kFileVolumeKinds) {
+    if (k == key) return true;
+  }
+  return false;
+}
+
+LoadedVolume load_file_volume(const json& j, const std::string& path, const fs::path& base_dir) {
+  std::string_view kind;
+  for (std::string_view k : kFileVolumeKinds) {
+    if (j.contains(k)) kind = k;
+  }
+  if (kind.empty()) fail(path, "names no file volume source");
+  for (const auto& item : j.items()) {
+    const std::string& key = item.key();
+    const bool known = key == kind || key == "dims" || (kind == "hdf5" && key == "dataset");
+    if (!known) {
+      fail(member(path, key), "unknown key for a" + std::string(kind == "hdf5" ? "n " : " ") +
+                                  std::string(kind) +
+                                  " volume; expected one of: " + std::string(kind) +
+                                  (kind == "hdf5" ? ", dataset, dims" : ", dims"));
+    }
+  }
+  const std::string file_path = member(path, kind);
+  const std::string name = string_value(j[std::string(kind)], file_path);
+  if (name.empty()) fail(file_path, "file name is empty");
+  std::optional<Dims> expected;
+  if (const auto it = j.find("dims"); it != j.end()) {
+    expected = dims_value(*it, member(path, "dims"));
+  }
+  fs::path file(name);
+  if (file.is_relative()) file = base_dir / file;
+
+  LoadedVolume loaded;
+  try {
+    loaded = read_entry(kind, file, j, path);
+  } catch (const Error& e) {
+    // Keep errors that already name a key of this entry; otherwise prefix the key path.
+    if (e.argument().rfind(path, 0) == 0) throw;
+    throw Error(e.category(), file_path, e.what());
+  }
+  if (expected && !(*expected == loaded.volume.dims())) {
+    fail(member(path, "dims"), file.string() + " has dims " + dims_text(loaded.volume.dims()) +
+                                   " (x, y, z), but the scene says " + dims_text(*expected));
+  }
+  return loaded;
+}
+
+}  // namespace volren::io_detail

@@ -1,0 +1,403 @@
+// Failure paths of every output writer (issue 6): a write that fails part-way -- here because
+// the file size limit (RLIMIT_FSIZE, what `ulimit -f` sets; a full disk behaves the same for
+// the writer) is hit -- throws Error(io) naming the target, leaves an existing file at the
+// target untouched and leaves no temporary behind. The CLI reports it with exit code 2.
+//
+// Each failing write runs in a forked child so the limit does not touch the test process.
+#include <fcntl.h>
+#include <gtest/gtest.h>
+#include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <csignal>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "support/scratch_dir.hpp"
+#include "volren/error.hpp"
+#include "volren/formats.hpp"
+#include "volren/image.hpp"
+#include "volren/io.hpp"
+#include "volren/movie.hpp"
+#include "volren/volume.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+using volren::test::ScratchDir;
+
+constexpr rlim_t kFileLimit = 16 * 1024;  // every output below is several times larger
+constexpr const char* kGood = "an existing good file\n";
+
+bool contains(const std::string& s, const std::string& part) {
+  return s.find(part) != std::string::npos;
+}
+
+// An image whose PNG does not compress below the limit either (a hash per channel).
+volren::Image noisy_image(int w, int h, std::uint32_t seed = 12345) {
+  volren::Image img(w, h);
+  std::uint32_t x = seed;
+  for (float& v : img.rgba) {
+    x = x * 1664525u + 1013904223u;
+    v = static_cast<float>(x >> 8) / static_cast<float>(1u << 24);
+  }
+  return img;
+}
+
+volren::Volume noisy_volume() {
+  std::vector<float> data(32 * 32 * 8);
+  std::uint32_t x = 777;
+  for (float& v : data) {
+    x = x * 1664525u + 1013904223u;
+    v = static_cast<float>(x >> 8) / static_cast<float>(1u << 24);
+  }
+  return volren::Volume::from_vector(volren::Dims{32, 32, 8}, std::move(data));
+}
+
+struct ChildResult {
+  bool threw_io = false;
+  std::string argument;
+  std::string message;
+  std::string other;  // anything unexpected
+};
+
+// Runs `write` in a child under the file size limit; reports how it failed.
+ChildResult run_limited(const std::function<void()>& write) {
+  int fds[2];
+  if (pipe(fds) != 0) return {false, "", "", "pipe failed"};
+  const pid_t pid = fork();
+  if (pid == 0) {
+    close(fds[0]);
+    std::string report;
+    // Ignored, so the kernel's answer to an oversized write is EFBIG, as on a full disk
+    // ENOSPC, instead of killing the process.
+    std::signal(SIGXFSZ, SIG_IGN);
+    rlimit lim{};
+    getrlimit(RLIMIT_FSIZE, &lim);
+    lim.rlim_cur = kFileLimit;
+    if (setrlimit(RLIMIT_FSIZE, &lim) != 0) {
+      report = "O\nsetrlimit failed";
+    } else {
+      try {
+        write();
+        report = "O\nthe write succeeded";
+      } catch (const volren::Error& e) {
+        report = std::string(e.category() == volren::ErrorCategory::io ? "I" : "O") + "\n" +
+                 e.argument() + "\n" + e.what() + " [category " + volren::to_string(e.category()) +
+                 "]";
+      } catch (const std::exception& e) {
+        report = std::string("O\nnot a volren::Error: ") + e.what();
+      }
+    }
+    const char* p = report.data();
+    std::size_t left = report.size();
+    while (left > 0) {
+      const ssize_t n = ::write(fds[1], p, left);
+      if (n <= 0) break;
+      p += n;
+      left -= static_cast<std::size_t>(n);
+    }
+    close(fds[1]);
+    _exit(0);
+  }
+  close(fds[1]);
+  std::string text;
+  char buf[512];
+  for (ssize_t n; (n = read(fds[0], buf, sizeof buf)) > 0;) text.append(buf, static_cast<std::size_t>(n));
+  close(fds[0]);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  ChildResult r;
+  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
+    r.other = "child died (status " + std::to_string(status) + ")";
+    return r;
+  }
+  const auto first = text.find('\n');
+  const auto second = first == std::string::npos ? first : text.find('\n', first + 1);
+  if (second == std::string::npos) {
+    r.other = text.empty() ? "no report" : text.substr(first == std::string::npos ? 0 : first + 1);
+    return r;
+  }
+  r.threw_io = text.substr(0, first) == "I";
+  r.argument = text.substr(first + 1, second - first - 1);
+  r.message = text.substr(second + 1);
+  if (!r.threw_io) r.other = r.message;
+  return r;
+}
+
+struct Writer {
+  const char* name;
+  const char* file;  // target file name; may hold a %04d pattern for sequences
+  bool available;
+  std::function<void(const fs::path&)> write;
+};
+
+std::vector<Writer> writers() {
+  const volren::Image image = noisy_image(128, 128);  // 256 KiB of floats, 48 KiB as 8-bit PNG
+  const volren::Volume volume = noisy_volume();     // 32 KiB of floats
+  std::vector<Writer> w;
+  w.push_back({"npy", "out.npy", true, [=](const fs::path& p) { volren::write_npy(p, image); }});
+  w.push_back({"png8", "out.png", true, [=](const fs::path& p) { volren::write_png(p, image, 8); }});
+  w.push_back({"png16", "out.png", true, [=](const fs::path& p) { volren::write_png(p, image, 16); }});
+  w.push_back({"display_png", "out.png", true,
+               [=](const fs::path& p) { volren::write_display_png(p, image); }});
+  w.push_back({"raw", "out.raw", true, [=](const fs::path& p) { volren::write_raw(p, volume); }});
+  w.push_back({"text", "out.json", true, [](const fs::path& p) {
+                 volren::write_text_file(p, std::string(64 * 1024, 'x'));
+               }});
+  w.push_back({"hdf5", "out.h5", volren::have_hdf5(),
+               [=](const fs::path& p) {
+                 // The overload that replaces a file (the other one adds to an HDF5 file).
+                 volren::write_hdf5(p, std::vector<volren::Hdf5Dataset>{{"/volume", volume, {}}});
+               }});
+  w.push_back({"tiff_stack", "out.tif", volren::have_tiff(),
+               [=](const fs::path& p) { volren::write_tiff_stack(p, volume); }});
+  w.push_back({"tiff_float", "out.tif", volren::have_tiff(),
+               [=](const fs::path& p) { volren::write_tiff_float(p, image); }});
+  w.push_back({"nrrd", "out.nrrd", volren::have_nrrd(),
+               [=](const fs::path& p) { volren::write_nrrd(p, volume); }});
+  w.push_back({"mp4", "out.mp4", volren::MovieWriter::mp4_supported(), [=](const fs::path& p) {
+                 volren::MovieWriter movie(p, 128, 128, 24.0);
+                 for (std::uint32_t i = 0; i < 8; ++i) movie.add_frame(noisy_image(128, 128, 100u + i));
+                 movie.close();
+               }});
+  return w;
+}
+
+std::vector<std::string> listing(const fs::path& dir) {
+  std::vector<std::string> names;
+  for (const auto& e : fs::directory_iterator(dir)) names.push_back(e.path().filename().string());
+  return names;
+}
+
+class WriterFailure : public ::testing::TestWithParam<std::size_t> {};
+
+TEST_P(WriterFailure, FileSizeLimitKeepsTheOldFileAndNamesTheTarget) {
+  const Writer w = writers()[GetParam()];
+  if (!w.available) GTEST_SKIP() << w.name << " is not part of this build";
+  ScratchDir dir;
+  const fs::path target = dir.write(w.file, kGood);
+
+  const ChildResult r = run_limited([&] { w.write(target); });
+  EXPECT_TRUE(r.other.empty()) << w.name << ": " << r.other;
+  EXPECT_TRUE(r.threw_io) << w.name;
+  EXPECT_EQ(r.argument, target.string()) << w.name << ": " << r.message;
+  // The OS's reason where the writer can know it (libtiff and teem report only that a write
+  // failed).
+  EXPECT_TRUE(contains(r.message, "File too large") || contains(r.message, "write"))
+      << w.name << ": " << r.message;
+
+  EXPECT_TRUE(ScratchDir::read(target) == kGood) << w.name << ": the old file was changed";
+  EXPECT_EQ(listing(dir.path()), std::vector<std::string>{w.file}) << w.name << " left files";
+}
+
+TEST_P(WriterFailure, WithoutALimitTheSameWriteSucceeds) {
+  // The control: the writes above fail because of the limit, not for another reason.
+  const Writer w = writers()[GetParam()];
+  if (!w.available) GTEST_SKIP() << w.name << " is not part of this build";
+  ScratchDir dir;
+  const fs::path target = dir.write(w.file, kGood);
+  w.write(target);
+  EXPECT_GT(fs::file_size(target), kFileLimit) << w.name;
+  EXPECT_EQ(listing(dir.path()), std::vector<std::string>{w.file}) << w.name << " left files";
+}
+
+INSTANTIATE_TEST_SUITE_P(AllWriters, WriterFailure,
+                         ::testing::Range<std::size_t>(0, writers().size()),
+                         [](const auto& info) { return std::string(writers()[info.param].name); });
+
+TEST(WriterErrors, MissingDirectoryAndDirectoryTargetNameTheFile) {
+  ScratchDir dir;
+  const volren::Image image = noisy_image(4, 4);
+  for (const fs::path& target : {dir / "no_such_dir" / "out.npy", dir.path()}) {
+    try {
+      volren::write_npy(target, image);
+      ADD_FAILURE() << "wrote " << target;
+    } catch (const volren::Error& e) {
+      EXPECT_EQ(e.category(), volren::ErrorCategory::io);
+      EXPECT_EQ(e.argument(), target.string());
+    }
+  }
+}
+
+#if defined(VOLREN_CLI_PATH)
+
+std::string quote(const std::string& s) {
+  std::string q = "'";
+  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return q + "'";
+}
+
+struct CliResult {
+  int exit_code = -1;
+  int signal = 0;
+  std::string err;
+};
+
+CliResult run_cli_limited(const ScratchDir& dir, const std::string& args, bool ignore_xfsz) {
+  const fs::path err = dir / "stderr.txt.log";
+  // The limit is in 512- or 1024-byte blocks depending on the shell: 4 is far below any output.
+  // stderr is redirected before the limit applies to the CLI only (a subshell).
+  const std::string cmd = "(" + std::string(ignore_xfsz ? "trap '' XFSZ; " : "") + "ulimit -f 4; exec " +
+                          quote(VOLREN_CLI_PATH) + " " + args + ") 2>" + quote(err.string()) +
+                          " >/dev/null";
+  const int status = std::system(cmd.c_str());
+  CliResult r;
+  if (WIFEXITED(status)) {
+    r.exit_code = WEXITSTATUS(status);
+    // sh reports a child killed by signal N as exit status 128 + N.
+    if (r.exit_code > 128) r.signal = r.exit_code - 128;
+  }
+  r.err = ScratchDir::read(err);
+  fs::remove(err);
+  return r;
+}
+
+fs::path example(const char* name) {
+  return fs::path(VOLREN_SOURCE_DIR) / "examples" / "scenes" / name;
+}
+
+TEST(CliFailure, FullOutputExitsTwoNamingTheFileAndKeepsTheOldOne) {
+  ScratchDir dir;
+  for (const char* name : {"cube.npy"}) {
+    const fs::path out = dir.write(name, kGood);
+    // The CLI itself ignores SIGXFSZ, so it needs no help from the shell.
+    const CliResult r = run_cli_limited(
+        dir, "render " + quote(example("constant_cube.json").string()) + " -o " + quote(out.string()) +
+                 " --backend cpu --threads 1 --width 256 --height 256",
+        false);
+    EXPECT_EQ(r.signal, 0) << "killed by signal " << r.signal << "; " << r.err;
+    EXPECT_EQ(r.exit_code, 2) << r.err;
+    EXPECT_TRUE(contains(r.err, out.string())) << r.err;
+    EXPECT_TRUE(contains(r.err, "File too large")) << r.err;
+    EXPECT_EQ(ScratchDir::read(out), kGood);
+  }
+  std::vector<std::string> names = listing(dir.path());
+  std::sort(names.begin(), names.end());
+  EXPECT_EQ(names, (std::vector<std::string>{"cube.npy"}));
+}
+
+// An animated scene that would take minutes to render: many frames of a phantom.
+std::string slow_movie_scene() {
+  return R"({"image": {"width": 96, "height": 64}, "backend": "cpu",
+    "lights": [{"position": [0, 15, -15]}],
+    "volumes": {"a": {"phantom": {"channel": "anatomy", "size": [48, 30, 30]}},
+                "hg": {"henyey_greenstein": {"size": 16}}},
+    "passes": [{"emission": "a", "absorption": "a", "illumination": "hg"}],
+    "animation": {"frames": 2000, "fps": 24, "rotate_per_frame": [0, 0.18, 0]},
+    "output": {"normalize": "image"}})";  // frames go out as they are rendered
+}
+
+struct Interrupted {
+  int exit_code = -1;
+  int term_signal = 0;
+  std::string err;
+};
+
+// Starts `volren render SCENE -o OUT`, waits until `started(dir)` is true (a frame is out), sends
+// SIGINT and waits for the process.
+Interrupted interrupt_cli(const ScratchDir& dir, const fs::path& scene, const fs::path& out,
+                          const std::function<bool()>& started) {
+  const fs::path err = dir / "stderr.log";
+  const pid_t pid = fork();
+  if (pid == 0) {
+    const int fd = ::open(err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    dup2(fd, 2);
+    execl(VOLREN_CLI_PATH, VOLREN_CLI_PATH, "render", scene.c_str(), "-o", out.c_str(),
+          "--threads", "1", static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  Interrupted r;
+  bool sent = false;
+  for (int i = 0; i < 6000 && !sent; ++i) {  // up to 60 s for the first frame
+    int status = 0;
+    if (waitpid(pid, &status, WNOHANG) == pid) {
+      r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+      r.err = "exited before it could be interrupted: " + ScratchDir::read(err);
+      return r;
+    }
+    if (started()) {
+      kill(pid, SIGINT);
+      sent = true;
+    } else {
+      usleep(10000);
+    }
+  }
+  if (!sent) kill(pid, SIGKILL);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  if (WIFEXITED(status)) r.exit_code = WEXITSTATUS(status);
+  if (WIFSIGNALED(status)) r.term_signal = WTERMSIG(status);
+  r.err = ScratchDir::read(err);
+  fs::remove(err);
+  return r;
+}
+
+bool complete_png(const std::string& bytes) {
+  static const std::string sig = "\x89PNG\r\n\x1a\n";
+  static const std::string iend("IEND\xae\x42\x60\x82", 8);
+  return bytes.size() > sig.size() + iend.size() && bytes.compare(0, sig.size(), sig) == 0 &&
+         bytes.compare(bytes.size() - iend.size(), iend.size(), iend) == 0;
+}
+
+TEST(CliInterrupt, PngSequenceStopsAfterACompleteFrame) {
+  ScratchDir dir;
+  const fs::path scene = dir.write("movie.json", slow_movie_scene());
+  const fs::path pattern = dir / "f_%04d.png";
+  const Interrupted r =
+      interrupt_cli(dir, scene, pattern, [&] { return fs::exists(dir / "f_0001.png"); });
+  EXPECT_EQ(r.term_signal, 0) << "killed by signal " << r.term_signal << "; " << r.err;
+  EXPECT_NE(r.exit_code, 0) << r.err;
+  EXPECT_TRUE(contains(r.err, "interrupted")) << r.err;
+  // Every frame on disk is whole, the frames are 0..n-1 without gaps, the run stopped early,
+  // and no temporary file is left.
+  std::vector<std::string> names = listing(dir.path());
+  std::sort(names.begin(), names.end());
+  std::size_t frames = 0;
+  for (const std::string& name : names) {
+    if (name == "movie.json") continue;
+    char expected[32];
+    std::snprintf(expected, sizeof expected, "f_%04zu.png", frames);
+    EXPECT_EQ(name, expected);
+    EXPECT_TRUE(complete_png(ScratchDir::read(dir / name))) << name << " is not a whole PNG";
+    ++frames;
+  }
+  EXPECT_GE(frames, 2u);
+  EXPECT_LT(frames, 2000u);
+}
+
+TEST(CliInterrupt, Mp4KeepsTheOldFileAndLeavesNoTemporary) {
+  if (!volren::MovieWriter::mp4_supported()) GTEST_SKIP() << "no MP4 support in this build";
+  ScratchDir dir;
+  const fs::path scene = dir.write("movie.json", slow_movie_scene());
+  const fs::path out = dir.write("movie.mp4", kGood);
+  // The encoder's temporary grows once frames are encoded.
+  const auto temporary_grew = [&] {
+    for (const auto& e : fs::directory_iterator(dir.path())) {
+      const std::string name = e.path().filename().string();
+      if (name != "movie.json" && name != "movie.mp4" && name != "stderr.log" &&
+          e.is_regular_file() && e.file_size() > 0) {
+        return true;
+      }
+    }
+    return false;
+  };
+  const Interrupted r = interrupt_cli(dir, scene, out, temporary_grew);
+  EXPECT_EQ(r.term_signal, 0) << "killed by signal " << r.term_signal << "; " << r.err;
+  EXPECT_NE(r.exit_code, 0) << r.err;
+  EXPECT_TRUE(contains(r.err, "interrupted")) << r.err;
+  EXPECT_TRUE(ScratchDir::read(out) == kGood) << "the interrupted movie replaced the old file";
+  std::vector<std::string> names = listing(dir.path());
+  std::sort(names.begin(), names.end());
+  EXPECT_EQ(names, (std::vector<std::string>{"movie.json", "movie.mp4"}));
+}
+
+#endif  // VOLREN_CLI_PATH
+
+}  // namespace
