@@ -8,6 +8,7 @@
 #include "io/volume_sources.hpp"
 #include "volren/error.hpp"
 #include "volren/formats.hpp"
+#include "volren/limits.hpp"
 
 #if VOLREN_HAVE_NIFTI
 
@@ -200,6 +201,10 @@ LoadedVolume read_nifti(const fs::path& path) {
              std::to_string(dims.count()));
   }
 
+  // libnifti allocates nvox * nbyper for the data before reading it: check that against the
+  // host-memory limit first (found by fuzz_nifti: a 357-byte file asked for 10 GB).
+  check_host_allocation(dims.count(), static_cast<std::size_t>(h.nbyper > 0 ? h.nbyper : 1),
+                        path.string());
   ImagePtr image(nifti_image_read(name.c_str(), 1));
   if (!image || image->data == nullptr) fail_data(path, h);
   const nifti_image& im = *image;
