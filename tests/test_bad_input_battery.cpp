@@ -732,6 +732,11 @@ void replay(const std::string& target, const fs::path& file) {
 
 TEST(FuzzRegressions, EveryFoundInputIsHandled) {
   const fs::path root = fs::path(VOLREN_SOURCE_DIR) / "fuzz" / "regressions";
+  // The fuzz targets' host-memory limit (fuzz/fuzz_support.hpp), so sizes hit the same checks.
+  volren::set_max_host_bytes(std::size_t{16} << 20);
+  struct Restore {
+    ~Restore() { volren::set_max_host_bytes(0); }
+  } restore;
   std::size_t count = 0;
   for (const auto& target : fs::directory_iterator(root)) {
     for (const auto& file : fs::directory_iterator(target.path())) {
@@ -768,6 +773,24 @@ TEST(FuzzRegressions, NrrdReaderAcceptsOnlyNrrdFiles) {
       EXPECT_EQ(e.category(), ErrorCategory::io);
       EXPECT_TRUE(contains(e.what(), "not a NRRD file")) << e.what();
     }
+  }
+}
+
+// read_nifti let libnifti allocate nvox * nbyper from the header before any check.
+TEST(FuzzRegressions, NiftiDataSizeIsCheckedBeforeLibniftiAllocates) {
+  if (!volren::have_nifti()) GTEST_SKIP() << "no NIfTI support in this build";
+  const fs::path p = fs::path(VOLREN_SOURCE_DIR) / "fuzz" / "regressions" / "nifti" /
+                     "header_claims_10GB.nii";
+  volren::set_max_host_bytes(std::size_t{1} << 30);
+  struct Restore {
+    ~Restore() { volren::set_max_host_bytes(0); }
+  } restore;
+  try {
+    (void)volren::read_nifti(p);
+    ADD_FAILURE() << "read";
+  } catch (const volren::Error& e) {
+    EXPECT_EQ(e.category(), ErrorCategory::out_of_host_memory) << e.what();
+    EXPECT_EQ(e.argument(), p.string());
   }
 }
 

@@ -414,6 +414,9 @@ struct MovieWriter::Impl {
 
   void add_mp4(const Image& image) {
     to_rgb24(image, padded_w, padded_h, rgb);
+    // libswscale's SIMD loaders read up to 16 bytes past the last pixel (found by valgrind in
+    // scripts/leakcheck): give the input FFmpeg's padding.
+    rgb.resize(rgb.size() + AV_INPUT_BUFFER_PADDING_SIZE, 0);
     int rc = av_frame_make_writable(frame);
     if (rc < 0) fail_av("av_frame_make_writable", rc);
     const std::uint8_t* src[1] = {rgb.data()};
