@@ -122,11 +122,18 @@ Image apply_gamma(Image image, double gamma) {
                     " colour values are < 0; gamma needs values >= 0 "
                     "(normalize first)");
   }
-  for (std::size_t i = 0; i < image.rgba.size(); i += 4) {
-    for (std::size_t c = 0; c < 3; ++c) {
-      float& v = image.rgba[i + c];
-      v = static_cast<float>(std::pow(static_cast<double>(v), gamma));
+  // x^0.5 (the paper's sqrt) is a correctly rounded sqrtf and x^1 is x; other
+  // exponents go through pow in double and round once. (pow per value was
+  // most of a 240-frame movie's post-processing time.)
+  auto each = [&image](auto&& f) {
+    for (std::size_t i = 0; i < image.rgba.size(); i += 4) {
+      for (std::size_t c = 0; c < 3; ++c) image.rgba[i + c] = f(image.rgba[i + c]);
     }
+  };
+  if (gamma == 0.5) {
+    each([](float v) { return std::sqrt(v); });
+  } else if (gamma != 1.0) {
+    each([gamma](float v) { return static_cast<float>(std::pow(static_cast<double>(v), gamma)); });
   }
   return image;
 }

@@ -30,32 +30,56 @@ namespace volren {
 namespace cuda {
 namespace {
 
-constexpr int kBlockX = 16;
-constexpr int kBlockY = 8;
+/// Threads per block. The kernel is persistent: the grid fills the device
+/// once and each warp takes 8x4-pixel tasks from a counter until none is left,
+/// so warps whose rays miss the box or cross only empty space go on to other
+/// pixels instead of leaving their multiprocessor idle (with one thread per
+/// pixel, a block held its slot until its longest ray was done).
+constexpr int kBlockThreads = 128;
+constexpr int kTaskX = 8;
+constexpr int kTaskY = 4;
+static_assert(kTaskX * kTaskY == 32, "one task per warp");
+/// Minimum resident blocks per multiprocessor asked of the compiler (caps the
+/// registers per thread; see bench/RESULTS.md for the measured choice).
+#ifndef VOLREN_CUDA_MIN_BLOCKS
+#define VOLREN_CUDA_MIN_BLOCKS 1
+#endif
 /// Largest width or height accepted; the grid allows far more, but beyond
 /// this the output buffer alone would not fit any current card.
 constexpr int kMaxImageDimension = 32768;
 
-/// One pass over the image. Pass 0 writes the output, later passes add to it
-/// (passes are rendered separately and summed, SPEC §14).
+/// One pass over tasks [task_begin, task_end) of the image (task t covers the
+/// 8x4 pixels at tile (t % tiles_x, t / tiles_x)). Pass 0 writes the output,
+/// later passes add to it (passes are rendered separately and summed,
+/// SPEC §14). `next_task` counts the tasks handed out; it starts at 0.
 /// `Iterator` is core::SkipEmptySpace (exact empty-space skipping over the
 /// absorption volume's occupancy grid) or core::AllSamples.
 template <class Iterator>
-__global__ void __launch_bounds__(kBlockX* kBlockY)
+__global__ void __launch_bounds__(kBlockThreads, VOLREN_CUDA_MIN_BLOCKS)
     render_pass_kernel(core::PassParams params, TextureSampler sampler, core::CameraParams camera,
-                       float4* out, bool accumulate, Iterator iterator) {
-  const int px = static_cast<int>(blockIdx.x * blockDim.x + threadIdx.x);
-  const int py = static_cast<int>(blockIdx.y * blockDim.y + threadIdx.y);
-  if (px >= camera.width || py >= camera.height) return;
-  const core::Ray ray = core::camera_ray(camera, px, py);
-  const core::Rgba c = core::integrate_ray(params, sampler, ray, iterator);
-  const std::size_t i = static_cast<std::size_t>(py) * camera.width + px;
-  float4 o = make_float4(c.r, c.g, c.b, c.a);
-  if (accumulate) {
-    const float4 prev = out[i];
-    o = make_float4(prev.x + o.x, prev.y + o.y, prev.z + o.z, prev.w + o.w);
+                       float4* out, bool accumulate, Iterator iterator, unsigned int* next_task,
+                       unsigned int task_begin, unsigned int task_end) {
+  const unsigned int lane = threadIdx.x % 32u;
+  const unsigned int tiles_x = (static_cast<unsigned int>(camera.width) + kTaskX - 1) / kTaskX;
+  for (;;) {
+    unsigned int task = 0;
+    if (lane == 0) task = task_begin + atomicAdd(next_task, 1u);
+    task = __shfl_sync(0xffffffffu, task, 0);
+    if (task >= task_end) return;
+    const int px = static_cast<int>((task % tiles_x) * kTaskX + lane % kTaskX);
+    const int py = static_cast<int>((task / tiles_x) * kTaskY + lane / kTaskX);
+    if (px < camera.width && py < camera.height) {
+      const core::Ray ray = core::camera_ray(camera, px, py);
+      const core::Rgba c = core::integrate_ray(params, sampler, ray, iterator);
+      const std::size_t i = static_cast<std::size_t>(py) * camera.width + px;
+      float4 o = make_float4(c.r, c.g, c.b, c.a);
+      if (accumulate) {
+        const float4 prev = out[i];
+        o = make_float4(prev.x + o.x, prev.y + o.y, prev.z + o.z, prev.w + o.w);
+      }
+      out[i] = o;
+    }
   }
-  out[i] = o;
 }
 
 /// Makes `device` current for the scope and restores the previous device.
@@ -120,10 +144,26 @@ class CudaBackend final : public detail::BackendImpl {
                       std::to_string(prop.minor) +
                       ") cannot run this build's kernels: " + cudaGetErrorString(err));
     }
-    max_dimension_ =
-        static_cast<int>(std::min({static_cast<long long>(kMaxImageDimension),
-                                   static_cast<long long>(prop.maxGridSize[0]) * kBlockX,
-                                   static_cast<long long>(prop.maxGridSize[1]) * kBlockY}));
+    max_dimension_ = kMaxImageDimension;
+    // The persistent grid: as many blocks as can be resident at once.
+    int blocks_skip = 0, blocks_all = 0;
+    VOLREN_CUDA_CHECK(cudaOccupancyMaxActiveBlocksPerMultiprocessor(
+        &blocks_skip, render_pass_kernel<core::SkipEmptySpace>, kBlockThreads, 0));
+    VOLREN_CUDA_CHECK(cudaOccupancyMaxActiveBlocksPerMultiprocessor(
+        &blocks_all, render_pass_kernel<core::AllSamples>, kBlockThreads, 0));
+    grid_skip_ = std::max(1, blocks_skip) * prop.multiProcessorCount;
+    grid_all_ = std::max(1, blocks_all) * prop.multiProcessorCount;
+    // Where a display watchdog limits kernel run time, split each pass into
+    // launches of at most this many tasks (32 pixels each).
+    // VOLREN_CUDA_TASKS_PER_LAUNCH overrides it (tests use it to check that a
+    // split render gives the same image).
+    int watchdog = 0;
+    VOLREN_CUDA_CHECK(cudaDeviceGetAttribute(&watchdog, cudaDevAttrKernelExecTimeout, device_));
+    if (watchdog) tasks_per_launch_ = 2048;
+    if (const char* env = std::getenv("VOLREN_CUDA_TASKS_PER_LAUNCH")) {
+      const long n = std::strtol(env, nullptr, 10);
+      if (n > 0) tasks_per_launch_ = static_cast<unsigned int>(std::min<long>(n, 1L << 30));
+    }
     const Dims max_extent{static_cast<std::size_t>(prop.maxTexture3D[0]),
                           static_cast<std::size_t>(prop.maxTexture3D[1]),
                           static_cast<std::size_t>(prop.maxTexture3D[2])};
@@ -170,8 +210,13 @@ class CudaBackend final : public detail::BackendImpl {
         }
       }
     }
+    const unsigned int tiles_x = (static_cast<unsigned int>(scene.width) + kTaskX - 1) / kTaskX;
+    const unsigned int tiles_y = (static_cast<unsigned int>(scene.height) + kTaskY - 1) / kTaskY;
+    const unsigned int tasks = tiles_x * tiles_y;
+    const unsigned int launches_per_pass = (tasks + tasks_per_launch_ - 1) / tasks_per_launch_;
+    const std::size_t counters = scene.passes.size() * launches_per_pass;
     cache_->ensure_resident(uses, output_.growth_bytes(pixels) + lights_.growth_bytes(light_count) +
-                                      occupancy_bytes);
+                                      task_counters_.growth_bytes(counters) + occupancy_bytes);
     update_occupancy(scene);
     output_.reserve(pixels);
     lights_.reserve(std::max<std::size_t>(light_count, 1));
@@ -190,9 +235,13 @@ class CudaBackend final : public detail::BackendImpl {
     if (scene.passes.empty()) {
       VOLREN_CUDA_CHECK(cudaMemsetAsync(output_.data(), 0, pixels * sizeof(float4), stream_));
     }
-    const dim3 block(kBlockX, kBlockY);
-    const dim3 grid((scene.width + kBlockX - 1) / kBlockX, (scene.height + kBlockY - 1) / kBlockY);
+    if (counters > 0) {
+      task_counters_.reserve(counters);
+      VOLREN_CUDA_CHECK(cudaMemsetAsync(task_counters_.data(), 0, counters * sizeof(unsigned int),
+                                        stream_));
+    }
     std::size_t light_offset = 0;
+    unsigned int* counter = task_counters_.data();
     for (std::size_t i = 0; i < scene.passes.size(); ++i) {
       const detail::PreparedPass& p = scene.passes[i];
       core::PassParams params = p.params;
@@ -202,15 +251,24 @@ class CudaBackend final : public detail::BackendImpl {
       const TextureSampler sampler = make_sampler(p);
       const Volume& absorption = *p.pass->absorption;
       const auto occ = occupancy_.find(absorption.id());
-      if (skip_empty_space_ && !absorption.is_constant() && occ != occupancy_.end()) {
-        const core::SkipEmptySpace skip{occ->second.grid(), params.box_half};
-        render_pass_kernel<<<grid, block, 0, stream_>>>(params, sampler, scene.camera,
-                                                        output_.data(), i > 0, skip);
-      } else {
-        render_pass_kernel<<<grid, block, 0, stream_>>>(params, sampler, scene.camera,
-                                                        output_.data(), i > 0, core::AllSamples{});
+      const bool skip = skip_empty_space_ && !absorption.is_constant() && occ != occupancy_.end();
+      for (unsigned int begin = 0; begin < tasks; begin += tasks_per_launch_, ++counter) {
+        const unsigned int end = std::min(tasks, begin + tasks_per_launch_);
+        // No more blocks than the tasks can keep busy (small images).
+        const unsigned int wanted = (end - begin + kBlockThreads / 32 - 1) / (kBlockThreads / 32);
+        if (skip) {
+          const core::SkipEmptySpace iterator{occ->second.grid(), params.box_half};
+          const unsigned int blocks = std::min(wanted, static_cast<unsigned int>(grid_skip_));
+          render_pass_kernel<<<blocks, kBlockThreads, 0, stream_>>>(
+              params, sampler, scene.camera, output_.data(), i > 0, iterator, counter, begin, end);
+        } else {
+          const unsigned int blocks = std::min(wanted, static_cast<unsigned int>(grid_all_));
+          render_pass_kernel<<<blocks, kBlockThreads, 0, stream_>>>(
+              params, sampler, scene.camera, output_.data(), i > 0, core::AllSamples{}, counter,
+              begin, end);
+        }
+        VOLREN_CUDA_CHECK_LAUNCH("render_pass_kernel");
       }
-      VOLREN_CUDA_CHECK_LAUNCH("render_pass_kernel");
     }
     VOLREN_CUDA_CHECK(cudaEventRecord(events_[2], stream_));
 
@@ -232,7 +290,7 @@ class CudaBackend final : public detail::BackendImpl {
     DeviceScope scope(device_);
     MemoryReport r;
     cache_->fill_report(r);
-    std::size_t buffers = output_.bytes() + lights_.bytes();
+    std::size_t buffers = output_.bytes() + lights_.bytes() + task_counters_.bytes();
     for (const auto& [id, occ] : occupancy_) buffers += occ.bytes();
     r.buffer_bytes += buffers;
     r.resident_bytes += buffers;
@@ -254,6 +312,7 @@ class CudaBackend final : public detail::BackendImpl {
     occupancy_.clear();
     output_.release();
     lights_.release();
+    task_counters_.release();
     host_lights_.clear();
     host_lights_.shrink_to_fit();
   }
@@ -362,6 +421,10 @@ class CudaBackend final : public detail::BackendImpl {
   std::unique_ptr<DeviceCache> cache_;
   DeviceBuffer<float4> output_;
   DeviceBuffer<Light> lights_;
+  DeviceBuffer<unsigned int> task_counters_;  ///< one per kernel launch of a frame
+  int grid_skip_ = 1;  ///< resident blocks of the two kernel instances
+  int grid_all_ = 1;
+  unsigned int tasks_per_launch_ = 0xffffffffu / 2;
   std::vector<Light> host_lights_;
   detail::CudaFrameTimings timings_;
 };

@@ -154,6 +154,25 @@ TEST_F(CudaPhantom, TwoChannelSumMatchesCpu) {
   EXPECT_LT(err, kTolerance);
 }
 
+// A pass split into many kernel launches (as on a card with a display
+// watchdog, where each launch must stay short) gives the same bits as one
+// launch; the split is forced with VOLREN_CUDA_TASKS_PER_LAUNCH, which the
+// backend reads when it is created. Two passes, so the second launch series
+// accumulates onto the first.
+TEST_F(CudaPhantom, SplitLaunchesGiveTheSameImage) {
+  VOLREN_REQUIRE_CUDA();
+  const std::vector<Pass> passes = {channel(phantom_->anatomy, {1, 1, 1}),
+                                    channel(phantom_->expression, {0.2f, 1.0f, 0.3f})};
+  Renderer whole = cuda_renderer();
+  const Image a = whole.render(passes, camera(35.0), 203, 127);  // not a multiple of 8x4
+  ASSERT_EQ(setenv("VOLREN_CUDA_TASKS_PER_LAUNCH", "7", 1), 0);
+  Renderer split = cuda_renderer();
+  unsetenv("VOLREN_CUDA_TASKS_PER_LAUNCH");
+  const Image b = split.render(passes, camera(35.0), 203, 127);
+  ASSERT_GT(l2_norm(a), 1e-3);
+  EXPECT_EQ(a.rgba, b.rgba);
+}
+
 // Integer volumes are normalized-float textures: they render like the float
 // volume holding value/255. (Reading them as raw integers would be 255x off.)
 TEST(CudaSampleTypes, Uint8MatchesFloatOfSameValues) {
