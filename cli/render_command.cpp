@@ -162,10 +162,48 @@ extern "C" void on_interrupt(int signal) {
   std::signal(signal, SIG_DFL);  // a second Ctrl-C ends the process at once
 }
 
-void check_interrupted() {
-  if (g_interrupted) {
-    throw Error(ErrorCategory::io, "render", "interrupted; the incomplete movie was removed");
+/// Installs on_interrupt for SIGINT and SIGTERM while a movie is written; restores the default
+/// handlers however the movie ends (an error leaves no handler behind that swallows Ctrl-C).
+class InterruptHandlers {
+ public:
+  InterruptHandlers() {
+    g_interrupted = 0;
+    std::signal(SIGINT, on_interrupt);
+    std::signal(SIGTERM, on_interrupt);
   }
+  ~InterruptHandlers() {
+    std::signal(SIGINT, SIG_DFL);
+    std::signal(SIGTERM, SIG_DFL);
+  }
+  InterruptHandlers(const InterruptHandlers&) = delete;
+  InterruptHandlers& operator=(const InterruptHandlers&) = delete;
+};
+
+/// The error that ends an interrupted movie: how many of the `total` frames are in `out` and
+/// under which names. An MP4 is encoded to a temporary that the writer removes when it is
+/// destroyed unclosed, so none of its frames reach `out` (an existing file there is kept).
+Error interrupted_error(const volren::MovieWriter& writer, int total, const fs::path& out,
+                        int first_number) {
+  const int written = writer.frames_written();
+  std::string rule;
+  if (volren::MovieWriter::is_sequence_pattern(out)) {
+    rule = std::to_string(written) + " of " + std::to_string(total) + " frames written to " +
+           out.string();
+    if (written > 0) {
+      rule += " (" + volren::MovieWriter::sequence_path(out, first_number).filename().string();
+      if (written > 1) {
+        rule += " to " +
+                volren::MovieWriter::sequence_path(out, first_number + written - 1)
+                    .filename()
+                    .string();
+      }
+      rule += ")";
+    }
+  } else {
+    rule = "0 of " + std::to_string(total) + " frames written to " + out.string() + " (" +
+           std::to_string(written) + " encoded; the incomplete movie was removed)";
+  }
+  return Error(ErrorCategory::io, "interrupted", rule);
 }
 
 std::string clock_text(double seconds) {
@@ -306,9 +344,10 @@ int render_movie(const Job& job, const fs::path& out, OutputKind kind) {
   if (job.chatty && kind == OutputKind::mp4 && writer.encoder() == "mpeg4") {
     std::cerr << "volren: note: no H.264 encoder in this libavcodec; writing MPEG-4 Part 2\n";
   }
-  g_interrupted = 0;
-  std::signal(SIGINT, on_interrupt);
-  std::signal(SIGTERM, on_interrupt);
+  const InterruptHandlers interrupt_handlers;
+  const auto check_interrupted = [&] {
+    if (g_interrupted) throw interrupted_error(writer, count, out, first);
+  };
 
   const bool is_mp4 = kind == OutputKind::mp4;
   std::vector<fs::path> pngs;
@@ -358,8 +397,6 @@ int render_movie(const Job& job, const fs::path& out, OutputKind kind) {
     }
   }
   writer.close();
-  std::signal(SIGINT, SIG_DFL);
-  std::signal(SIGTERM, SIG_DFL);
   const double seconds = progress.seconds();
   progress.finish();
 

@@ -370,6 +370,13 @@ TEST(CliInterrupt, PngSequenceStopsAfterACompleteFrame) {
   }
   EXPECT_GE(frames, 2u);
   EXPECT_LT(frames, 2000u);
+  // The message counts exactly the frames on disk and names the pattern and the files.
+  char last[32];
+  std::snprintf(last, sizeof last, "f_%04zu.png", frames - 1);
+  const std::string expected = "interrupted: " + std::to_string(frames) +
+                               " of 2000 frames written to " + pattern.string() +
+                               " (f_0000.png to " + last + ")";
+  EXPECT_TRUE(contains(r.err, expected)) << "expected \"" << expected << "\" in: " << r.err;
 }
 
 TEST(CliInterrupt, Mp4KeepsTheOldFileAndLeavesNoTemporary) {
@@ -393,6 +400,10 @@ TEST(CliInterrupt, Mp4KeepsTheOldFileAndLeavesNoTemporary) {
   EXPECT_NE(r.exit_code, 0) << r.err;
   EXPECT_TRUE(contains(r.err, "interrupted")) << r.err;
   EXPECT_TRUE(ScratchDir::read(out) == kGood) << "the interrupted movie replaced the old file";
+  // No frame reached movie.mp4; the message says so, and how many were encoded.
+  const std::string expected = "interrupted: 0 of 2000 frames written to " + out.string() + " (";
+  EXPECT_TRUE(contains(r.err, expected)) << "expected \"" << expected << "\" in: " << r.err;
+  EXPECT_TRUE(contains(r.err, " encoded; the incomplete movie was removed)")) << r.err;
   std::vector<std::string> names = listing(dir.path());
   std::sort(names.begin(), names.end());
   EXPECT_EQ(names, (std::vector<std::string>{"movie.json", "movie.mp4"}));
