@@ -6,10 +6,8 @@
 // checked here too, so the message names the key in the file rather than a C++ field.
 #include "volren/scene.hpp"
 
-#include <cmath>
 #include <cstdint>
 #include <fstream>
-#include <initializer_list>
 #include <limits>
 #include <nlohmann/json.hpp>
 #include <set>
@@ -19,6 +17,7 @@
 #include <utility>
 #include <vector>
 
+#include "io/json_fields.hpp"
 #include "io/scene_animation.hpp"
 #include "io/volume_sources.hpp"
 #include "volren/error.hpp"
@@ -34,115 +33,22 @@ using nlohmann::json;
 
 namespace {
 
-[[noreturn]] void fail(const std::string& path, const std::string& rule) {
-  throw Error(ErrorCategory::invalid_argument, path, rule);
-}
-
-std::string member(const std::string& path, std::string_view key) {
-  return path.empty() ? std::string(key) : path + "." + std::string(key);
-}
-
-std::string element(const std::string& path, std::size_t i) {
-  return path + "[" + std::to_string(i) + "]";
-}
-
-std::string got(const json& j) { return std::string("got ") + j.type_name(); }
-
-std::string list(std::initializer_list<std::string_view> names) {
-  std::string out;
-  for (std::string_view n : names) {
-    if (!out.empty()) out += ", ";
-    out += n;
-  }
-  return out;
-}
-
-const json& object_at(const json& j, const std::string& path) {
-  if (!j.is_object()) fail(path, "expected an object, " + got(j));
-  return j;
-}
-
-/// Every key of `obj` must be one of `allowed`.
-void check_keys(const json& obj, const std::string& path,
-                std::initializer_list<std::string_view> allowed, const char* context = nullptr) {
-  for (const auto& item : obj.items()) {
-    bool known = false;
-    for (std::string_view a : allowed) known = known || item.key() == a;
-    if (!known) {
-      std::string rule = "unknown key";
-      if (context != nullptr) rule += std::string(" ") + context;
-      fail(member(path, item.key()), rule + "; expected one of: " + list(allowed));
-    }
-  }
-}
-
-const json* find(const json& obj, std::string_view key) {
-  const auto it = obj.find(key);
-  return it == obj.end() ? nullptr : &*it;
-}
-
-const json& require(const json& obj, const std::string& path, std::string_view key) {
-  const json* j = find(obj, key);
-  if (j == nullptr) fail(member(path, key), "required key is missing");
-  return *j;
-}
-
-double number(const json& j, const std::string& path) {
-  if (!j.is_number()) fail(path, "expected a number, " + got(j));
-  const double v = j.get<double>();
-  if (!std::isfinite(v)) fail(path, "must be finite");
-  return v;
-}
-
-float finite_float(const json& j, const std::string& path) {
-  const double v = number(j, path);
-  if (std::abs(v) > std::numeric_limits<float>::max()) fail(path, "is outside the float range");
-  return static_cast<float>(v);
-}
-
-float positive_float(const json& j, const std::string& path) {
-  const float v = finite_float(j, path);
-  if (!(v > 0.0f)) fail(path, "must be > 0, got " + j.dump());
-  return v;
-}
-
-std::int64_t integer(const json& j, const std::string& path, std::int64_t lo, std::int64_t hi) {
-  if (!j.is_number_integer()) fail(path, "expected an integer, " + got(j));
-  bool in_range;
-  std::int64_t v = 0;
-  if (j.is_number_unsigned()) {
-    const auto u = j.get<std::uint64_t>();
-    in_range = u <= static_cast<std::uint64_t>(hi);
-    v = in_range ? static_cast<std::int64_t>(u) : hi;
-  } else {
-    v = j.get<std::int64_t>();
-    in_range = v >= lo && v <= hi;
-  }
-  if (!in_range || v < lo) {
-    fail(path,
-         "must be in [" + std::to_string(lo) + ", " + std::to_string(hi) + "], got " + j.dump());
-  }
-  return v;
-}
-
-std::string string_at(const json& j, const std::string& path) {
-  if (!j.is_string()) fail(path, "expected a string, " + got(j));
-  return j.get<std::string>();
-}
-
-const json& array_at(const json& j, const std::string& path, std::size_t size = 0) {
-  if (!j.is_array()) fail(path, "expected an array, " + got(j));
-  if (size != 0 && j.size() != size) {
-    fail(path, "expected " + std::to_string(size) + " elements, got " + std::to_string(j.size()));
-  }
-  return j;
-}
-
-Vec3 vec3(const json& j, const std::string& path) {
-  array_at(j, path, 3);
-  return {finite_float(j[0], element(path, 0)), finite_float(j[1], element(path, 1)),
-          finite_float(j[2], element(path, 2))};
-}
+using json_fields::array_at;
+using json_fields::check_keys;
+using json_fields::element;
+using json_fields::fail;
+using json_fields::find;
+using json_fields::finite_float;
+using json_fields::got;
+using json_fields::integer;
+using json_fields::member;
+using json_fields::number;
+using json_fields::object_at;
+using json_fields::positive_float;
+using json_fields::require;
+using json_fields::string_at;
+using json_fields::vec3;
+using json_fields::volume_ref;
 
 Dims dims3(const json& j, const std::string& path) {
   array_at(j, path, 3);
@@ -334,19 +240,6 @@ class VolumeBuilder {
   std::vector<std::string> warnings_;
 };
 
-const Volume& volume_ref(const json& j, const std::string& path,
-                         const std::map<std::string, Volume>& volumes) {
-  const std::string name = string_at(j, path);
-  const auto it = volumes.find(name);
-  if (it == volumes.end()) {
-    std::string declared;
-    for (const auto& [n, v] : volumes) declared += (declared.empty() ? "" : ", ") + n;
-    fail(path, "unknown volume \"" + name +
-                   "\" (declared: " + (declared.empty() ? std::string("none") : declared) + ")");
-  }
-  return it->second;
-}
-
 Pass parse_pass(const json& j, const std::string& path,
                 const std::map<std::string, Volume>& volumes,
                 const std::vector<Light>& scene_lights, const std::map<std::string, Mask>& masks) {
@@ -364,25 +257,11 @@ Pass parse_pass(const json& j, const std::string& path,
     pass.illumination = volume_ref(*v, member(path, "illumination"), volumes);
   }
   if (const json* v = find(j, "factors")) {
-    const std::string at = member(path, "factors");
-    object_at(*v, at);
-    check_keys(*v, at, {"emission", "absorption", "reflection"});
-    if (const json* f = find(*v, "emission")) {
-      pass.factors.emission = finite_float(*f, member(at, "emission"));
-    }
-    if (const json* f = find(*v, "absorption")) {
-      pass.factors.absorption = finite_float(*f, member(at, "absorption"));
-    }
-    if (const json* f = find(*v, "reflection")) {
-      pass.factors.reflection = finite_float(*f, member(at, "reflection"));
-    }
+    json_fields::parse_factors(*v, member(path, "factors"), pass.factors);
   }
   if (const json* v = find(j, "color")) pass.color = vec3(*v, member(path, "color"));
   if (const json* v = find(j, "opacity_threshold")) {
-    const std::string at = member(path, "opacity_threshold");
-    const float tau = finite_float(*v, at);
-    if (!(tau > 0.0f && tau <= 1.0f)) fail(at, "must be in (0, 1], got " + v->dump());
-    pass.opacity_threshold = tau;
+    pass.opacity_threshold = json_fields::opacity_threshold(*v, member(path, "opacity_threshold"));
   }
   if (const json* v = find(j, "element_size")) {
     const std::string at = member(path, "element_size");

@@ -6,9 +6,6 @@
 // other value repeated.
 #include "io/scene_animation.hpp"
 
-#include <cmath>
-#include <cstdint>
-#include <initializer_list>
 #include <limits>
 #include <nlohmann/json.hpp>
 #include <set>
@@ -16,6 +13,7 @@
 #include <utility>
 #include <vector>
 
+#include "io/json_fields.hpp"
 #include "volren/animation.hpp"
 #include "volren/error.hpp"
 #include "volren/stereo.hpp"
@@ -26,126 +24,24 @@ namespace {
 
 using nlohmann::json;
 
-[[noreturn]] void fail(const std::string& path, const std::string& rule) {
-  throw Error(ErrorCategory::invalid_argument, path, rule);
-}
-
-std::string member(const std::string& path, std::string_view key) {
-  return path.empty() ? std::string(key) : path + "." + std::string(key);
-}
-
-std::string element(const std::string& path, std::size_t i) {
-  return path + "[" + std::to_string(i) + "]";
-}
-
-std::string got(const json& j) { return std::string("got ") + j.type_name(); }
-
-const json& object_at(const json& j, const std::string& path) {
-  if (!j.is_object()) fail(path, "expected an object, " + got(j));
-  return j;
-}
-
-void check_keys(const json& obj, const std::string& path,
-                std::initializer_list<std::string_view> allowed) {
-  for (const auto& item : obj.items()) {
-    bool known = false;
-    for (std::string_view a : allowed) known = known || item.key() == a;
-    if (!known) {
-      std::string names;
-      for (std::string_view a : allowed) names += (names.empty() ? "" : ", ") + std::string(a);
-      fail(member(path, item.key()), "unknown key; expected one of: " + names);
-    }
-  }
-}
-
-const json* find(const json& obj, std::string_view key) {
-  const auto it = obj.find(key);
-  return it == obj.end() ? nullptr : &*it;
-}
-
-const json& require(const json& obj, const std::string& path, std::string_view key) {
-  const json* j = find(obj, key);
-  if (j == nullptr) fail(member(path, key), "required key is missing");
-  return *j;
-}
-
-double number(const json& j, const std::string& path) {
-  if (!j.is_number()) fail(path, "expected a number, " + got(j));
-  const double v = j.get<double>();
-  if (!std::isfinite(v)) fail(path, "must be finite");
-  return v;
-}
-
-float finite_float(const json& j, const std::string& path) {
-  const double v = number(j, path);
-  if (std::abs(v) > std::numeric_limits<float>::max()) fail(path, "is outside the float range");
-  return static_cast<float>(v);
-}
-
-int integer(const json& j, const std::string& path, std::int64_t lo, std::int64_t hi) {
-  if (!j.is_number_integer()) fail(path, "expected an integer, " + got(j));
-  const bool in_range = j.is_number_unsigned()
-                            ? j.get<std::uint64_t>() <= static_cast<std::uint64_t>(hi) &&
-                                  static_cast<std::int64_t>(j.get<std::uint64_t>()) >= lo
-                            : j.get<std::int64_t>() >= lo && j.get<std::int64_t>() <= hi;
-  if (!in_range) {
-    fail(path,
-         "must be in [" + std::to_string(lo) + ", " + std::to_string(hi) + "], got " + j.dump());
-  }
-  return static_cast<int>(j.get<std::int64_t>());
-}
-
-bool boolean(const json& j, const std::string& path) {
-  if (!j.is_boolean()) fail(path, "expected true or false, " + got(j));
-  return j.get<bool>();
-}
-
-std::string string_at(const json& j, const std::string& path) {
-  if (!j.is_string()) fail(path, "expected a string, " + got(j));
-  return j.get<std::string>();
-}
-
-const json& array_at(const json& j, const std::string& path, std::size_t size = 0) {
-  if (!j.is_array()) fail(path, "expected an array, " + got(j));
-  if (size != 0 && j.size() != size) {
-    fail(path, "expected " + std::to_string(size) + " elements, got " + std::to_string(j.size()));
-  }
-  return j;
-}
-
-Vec3 vec3(const json& j, const std::string& path) {
-  array_at(j, path, 3);
-  return {finite_float(j[0], element(path, 0)), finite_float(j[1], element(path, 1)),
-          finite_float(j[2], element(path, 2))};
-}
-
-float opacity_threshold(const json& j, const std::string& path) {
-  const float tau = finite_float(j, path);
-  if (!(tau > 0.0f && tau <= 1.0f)) fail(path, "must be in (0, 1], got " + j.dump());
-  return tau;
-}
-
-/// {"emission": f, "absorption": f, "reflection": f}, each optional, onto `factors`.
-void parse_factors(const json& j, const std::string& path, Factors& factors) {
-  object_at(j, path);
-  check_keys(j, path, {"emission", "absorption", "reflection"});
-  if (const json* f = find(j, "emission"))
-    factors.emission = finite_float(*f, member(path, "emission"));
-  if (const json* f = find(j, "absorption")) {
-    factors.absorption = finite_float(*f, member(path, "absorption"));
-  }
-  if (const json* f = find(j, "reflection")) {
-    factors.reflection = finite_float(*f, member(path, "reflection"));
-  }
-}
-
-const Volume& volume_ref(const json& j, const std::string& path,
-                         const std::map<std::string, Volume>& volumes) {
-  const std::string name = string_at(j, path);
-  const auto it = volumes.find(name);
-  if (it == volumes.end()) fail(path, "unknown volume \"" + name + "\"");
-  return it->second;
-}
+using json_fields::array_at;
+using json_fields::boolean;
+using json_fields::check_keys;
+using json_fields::element;
+using json_fields::fail;
+using json_fields::find;
+using json_fields::finite_float;
+using json_fields::got;
+using json_fields::integer;
+using json_fields::member;
+using json_fields::number;
+using json_fields::object_at;
+using json_fields::opacity_threshold;
+using json_fields::parse_factors;
+using json_fields::require;
+using json_fields::string_at;
+using json_fields::vec3;
+using json_fields::volume_ref;
 
 // --- masks ---
 
@@ -224,8 +120,10 @@ class MaskBuilder {
       fail(path, "a mask is exactly one of: threshold, half_space, union, intersect, subtract");
     }
     check_keys(j, path, {"threshold", "half_space", "union", "intersect", "subtract"});
-    const std::string key = j.begin().key();
-    const json& value = j.begin().value();
+    // A named iterator: a reference from a temporary one's value() would look dangling.
+    const auto only = j.begin();
+    const std::string key = only.key();
+    const json& value = only.value();
     const std::string at = member(path, key);
     if (key == "threshold") {
       object_at(value, at);
@@ -325,8 +223,8 @@ OutputOptions parse_output(const json& j, bool animated) {
   if (const json* p = find(j, "png_frames")) {
     array_at(*p, "output.png_frames");
     for (std::size_t i = 0; i < p->size(); ++i) {
-      o.png_frames.push_back(
-          integer((*p)[i], element("output.png_frames", i), 0, std::numeric_limits<int>::max()));
+      o.png_frames.push_back(static_cast<int>(
+          integer((*p)[i], element("output.png_frames", i), 0, std::numeric_limits<int>::max())));
     }
   }
   return o;
@@ -336,7 +234,8 @@ OutputOptions parse_output(const json& j, bool animated) {
 
 int keyed_frame(const json& key, const std::string& path, int frames, int previous) {
   const std::string at = member(path, "frame");
-  const int f = integer(require(key, path, "frame"), at, 0, std::numeric_limits<int>::max());
+  const int f = static_cast<int>(
+      integer(require(key, path, "frame"), at, 0, std::numeric_limits<int>::max()));
   if (f >= frames) {
     fail(at, "must be < animation.frames (" + std::to_string(frames) + "), got " +
                  std::to_string(f) + " (frames are 0-based)");
@@ -407,7 +306,7 @@ Animation parse_animation(const json& j, const Scene& scene) {
   object_at(j, path);
   check_keys(j, path, {"frames", "fps", "rotate_per_frame", "keyframes", "camera_keyframes"});
   Animation a;
-  a.frames = integer(require(j, path, "frames"), "animation.frames", 1, 1000000);
+  a.frames = static_cast<int>(integer(require(j, path, "frames"), "animation.frames", 1, 1000000));
   if (const json* f = find(j, "fps")) {
     a.fps = number(*f, "animation.fps");
     if (!(a.fps > 0.0 && a.fps <= 1000.0)) {

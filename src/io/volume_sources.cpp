@@ -10,6 +10,7 @@
 #include <system_error>
 #include <utility>
 
+#include "io/json_fields.hpp"
 #include "volren/error.hpp"
 
 #if defined(_WIN32)
@@ -121,22 +122,10 @@ void throw_format_unavailable(const fs::path& file, const char* format, const ch
 
 namespace {
 
-[[noreturn]] void fail(const std::string& path, const std::string& rule) {
-  throw Error(ErrorCategory::invalid_argument, path, rule);
-}
-
-std::string member(const std::string& path, std::string_view key) {
-  return path + "." + std::string(key);
-}
-
-std::string element(const std::string& path, std::size_t i) {
-  return path + "[" + std::to_string(i) + "]";
-}
-
-std::string string_value(const json& j, const std::string& path) {
-  if (!j.is_string()) fail(path, std::string("expected a string, got ") + j.type_name());
-  return j.get<std::string>();
-}
+using json_fields::element;
+using json_fields::fail;
+using json_fields::member;
+using json_fields::string_at;
 
 Dims dims_value(const json& j, const std::string& path) {
   if (!j.is_array() || j.size() != 3) {
@@ -159,7 +148,7 @@ LoadedVolume read_entry(std::string_view kind, const fs::path& file, const json&
   if (kind == "hdf5") {
     std::string dataset;
     if (const auto it = j.find("dataset"); it != j.end()) {
-      dataset = string_value(*it, member(path, "dataset"));
+      dataset = string_at(*it, member(path, "dataset"));
       if (dataset.empty()) fail(member(path, "dataset"), "dataset name is empty");
     } else {
       // Convenient for single-dataset files (`volren lut OUT.h5`); ambiguous otherwise.
@@ -206,7 +195,7 @@ LoadedVolume load_file_volume(const json& j, const std::string& path, const fs::
     }
   }
   const std::string file_path = member(path, kind);
-  const std::string name = string_value(j[std::string(kind)], file_path);
+  const std::string name = string_at(j[std::string(kind)], file_path);
   if (name.empty()) fail(file_path, "file name is empty");
   std::optional<Dims> expected;
   if (const auto it = j.find("dims"); it != j.end()) {

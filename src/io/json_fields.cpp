@@ -1,0 +1,160 @@
+// Strict JSON field readers for scene files (see json_fields.hpp).
+#include "io/json_fields.hpp"
+
+#include <cmath>
+#include <limits>
+#include <nlohmann/json.hpp>
+
+#include "volren/error.hpp"
+
+namespace volren::json_fields {
+
+void fail(std::string_view path, const std::string& rule) {
+  throw Error(ErrorCategory::invalid_argument, std::string(path), rule);
+}
+
+std::string member(std::string_view path, std::string_view key) {
+  std::string out(path);
+  if (!out.empty()) out += '.';
+  out += key;
+  return out;
+}
+
+std::string element(std::string_view path, std::size_t i) {
+  return std::string(path) + "[" + std::to_string(i) + "]";
+}
+
+std::string got(const json& j) { return std::string("got ") + j.type_name(); }
+
+void check_keys(const json& obj, std::string_view path,
+                std::initializer_list<std::string_view> allowed, const char* context) {
+  for (const auto& item : obj.items()) {
+    bool known = false;
+    for (std::string_view a : allowed) known = known || item.key() == a;
+    if (!known) {
+      std::string rule = "unknown key";
+      if (context != nullptr) rule += std::string(" ") + context;
+      rule += "; expected one of: ";
+      bool first = true;
+      for (std::string_view a : allowed) {
+        if (!first) rule += ", ";
+        rule += a;
+        first = false;
+      }
+      fail(member(path, item.key()), rule);
+    }
+  }
+}
+
+const json* find(const json& obj, std::string_view key) {
+  const auto it = obj.find(key);
+  return it == obj.end() ? nullptr : &*it;
+}
+
+const json& require(const json& obj, std::string_view path, std::string_view key) {
+  const json* j = find(obj, key);
+  if (j == nullptr) fail(member(path, key), "required key is missing");
+  return *j;
+}
+
+const json& object_at(const json& j, std::string_view path) {
+  if (!j.is_object()) fail(path, "expected an object, " + got(j));
+  return j;
+}
+
+const json& array_at(const json& j, std::string_view path, std::size_t size) {
+  if (!j.is_array()) fail(path, "expected an array, " + got(j));
+  if (size != 0 && j.size() != size) {
+    fail(path, "expected " + std::to_string(size) + " elements, got " + std::to_string(j.size()));
+  }
+  return j;
+}
+
+double number(const json& j, std::string_view path) {
+  if (!j.is_number()) fail(path, "expected a number, " + got(j));
+  const double v = j.get<double>();
+  if (!std::isfinite(v)) fail(path, "must be finite");
+  return v;
+}
+
+float finite_float(const json& j, std::string_view path) {
+  const double v = number(j, path);
+  if (std::abs(v) > std::numeric_limits<float>::max()) fail(path, "is outside the float range");
+  return static_cast<float>(v);
+}
+
+float positive_float(const json& j, std::string_view path) {
+  const float v = finite_float(j, path);
+  if (!(v > 0.0f)) fail(path, "must be > 0, got " + j.dump());
+  return v;
+}
+
+std::int64_t integer(const json& j, std::string_view path, std::int64_t lo, std::int64_t hi) {
+  if (!j.is_number_integer()) fail(path, "expected an integer, " + got(j));
+  bool in_range = false;
+  std::int64_t v = 0;
+  if (j.is_number_unsigned()) {
+    const auto u = j.get<std::uint64_t>();
+    in_range = u <= static_cast<std::uint64_t>(hi);
+    v = in_range ? static_cast<std::int64_t>(u) : hi;
+  } else {
+    v = j.get<std::int64_t>();
+    in_range = v >= lo && v <= hi;
+  }
+  if (!in_range || v < lo) {
+    fail(path,
+         "must be in [" + std::to_string(lo) + ", " + std::to_string(hi) + "], got " + j.dump());
+  }
+  return v;
+}
+
+bool boolean(const json& j, std::string_view path) {
+  if (!j.is_boolean()) fail(path, "expected true or false, " + got(j));
+  return j.get<bool>();
+}
+
+std::string string_at(const json& j, std::string_view path) {
+  if (!j.is_string()) fail(path, "expected a string, " + got(j));
+  return j.get<std::string>();
+}
+
+Vec3 vec3(const json& j, std::string_view path) {
+  array_at(j, path, 3);
+  return {finite_float(j[0], element(path, 0)), finite_float(j[1], element(path, 1)),
+          finite_float(j[2], element(path, 2))};
+}
+
+float opacity_threshold(const json& j, std::string_view path) {
+  const float tau = finite_float(j, path);
+  if (!(tau > 0.0f && tau <= 1.0f)) fail(path, "must be in (0, 1], got " + j.dump());
+  return tau;
+}
+
+void parse_factors(const json& j, std::string_view path, Factors& factors) {
+  object_at(j, path);
+  check_keys(j, path, {"emission", "absorption", "reflection"});
+  if (const json* f = find(j, "emission")) {
+    factors.emission = finite_float(*f, member(path, "emission"));
+  }
+  if (const json* f = find(j, "absorption")) {
+    factors.absorption = finite_float(*f, member(path, "absorption"));
+  }
+  if (const json* f = find(j, "reflection")) {
+    factors.reflection = finite_float(*f, member(path, "reflection"));
+  }
+}
+
+const Volume& volume_ref(const json& j, std::string_view path,
+                         const std::map<std::string, Volume>& volumes) {
+  const std::string name = string_at(j, path);
+  const auto it = volumes.find(name);
+  if (it == volumes.end()) {
+    std::string declared;
+    for (const auto& [n, v] : volumes) declared += (declared.empty() ? "" : ", ") + n;
+    fail(path, "unknown volume \"" + name +
+                   "\" (declared: " + (declared.empty() ? std::string("none") : declared) + ")");
+  }
+  return it->second;
+}
+
+}  // namespace volren::json_fields

@@ -1,0 +1,68 @@
+// Strict readers for the fields of a JSON scene file, shared by src/io/scene.cpp and
+// src/io/scene_animation.cpp: wrong types, missing keys, unknown keys and out-of-range values
+// fail with Error(invalid_argument) whose argument is the key path ("passes[1].factors.emission").
+//
+// Paths are std::string_view. The readers that return a reference into the document
+// (object_at, array_at, require, volume_ref) therefore take no reference to a temporary, so a
+// result bound to a reference cannot dangle even when the path is built in the call
+// (`const json& p = array_at(require(key, at, "passes"), member(at, "passes"))`), and g++ 13's
+// -Wdangling-reference has nothing to flag.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <initializer_list>
+#include <map>
+#include <nlohmann/json_fwd.hpp>
+#include <string>
+#include <string_view>
+
+#include "volren/math.hpp"
+#include "volren/pass.hpp"
+#include "volren/volume.hpp"
+
+namespace volren::json_fields {
+
+using json = nlohmann::json;
+
+[[noreturn]] void fail(std::string_view path, const std::string& rule);
+
+/// "path.key" ("key" at the root, where `path` is empty).
+std::string member(std::string_view path, std::string_view key);
+/// "path[i]".
+std::string element(std::string_view path, std::size_t i);
+/// "got <type name>", for "expected ..., got ..." messages.
+std::string got(const json& j);
+
+/// Every key of `obj` must be one of `allowed`; `context` ("for a raw volume") is added to the
+/// message.
+void check_keys(const json& obj, std::string_view path,
+                std::initializer_list<std::string_view> allowed, const char* context = nullptr);
+/// The value at `key`, or nullptr when the key is absent.
+const json* find(const json& obj, std::string_view key);
+/// The value at `key`; fails naming path.key when it is absent.
+const json& require(const json& obj, std::string_view path, std::string_view key);
+
+/// `j` itself, after checking that it is an object.
+const json& object_at(const json& j, std::string_view path);
+/// `j` itself, after checking that it is an array (of `size` elements unless `size` is 0).
+const json& array_at(const json& j, std::string_view path, std::size_t size = 0);
+
+double number(const json& j, std::string_view path);         ///< finite number
+float finite_float(const json& j, std::string_view path);    ///< finite, within the float range
+float positive_float(const json& j, std::string_view path);  ///< finite_float, > 0
+/// An integer in [lo, hi].
+std::int64_t integer(const json& j, std::string_view path, std::int64_t lo, std::int64_t hi);
+bool boolean(const json& j, std::string_view path);
+std::string string_at(const json& j, std::string_view path);
+/// [x, y, z] of finite floats.
+Vec3 vec3(const json& j, std::string_view path);
+/// A float in (0, 1] (Pass::opacity_threshold).
+float opacity_threshold(const json& j, std::string_view path);
+/// {"emission": f, "absorption": f, "reflection": f}, each optional, onto `factors`.
+void parse_factors(const json& j, std::string_view path, Factors& factors);
+/// The volume a name (string) refers to; fails listing the declared names when it is unknown.
+const Volume& volume_ref(const json& j, std::string_view path,
+                         const std::map<std::string, Volume>& volumes);
+
+}  // namespace volren::json_fields
