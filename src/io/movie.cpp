@@ -15,12 +15,9 @@
 // last error message, which goes into the Error thrown for the failing call.
 #include "volren/movie.hpp"
 
-#include <png.h>
-
 #include <algorithm>
 #include <cctype>
 #include <cmath>
-#include <csetjmp>
 #include <cstdint>
 #include <cstdio>
 #include <cstring>
@@ -28,7 +25,7 @@
 #include <system_error>
 #include <vector>
 
-#include "io/atomic_file.hpp"
+#include "io/png_file.hpp"
 #include "volren/error.hpp"
 #include "volren/image_ops.hpp"
 
@@ -104,57 +101,6 @@ bool parse_pattern(const std::string& name, Pattern& out) {
   return true;
 }
 
-// --- 8-bit PNG without normalization (libpng, errors through longjmp) ---
-
-struct PngSink {
-  std::vector<unsigned char>* bytes = nullptr;
-  char message[256] = {};
-};
-
-void on_png_error(png_structp png, png_const_charp message) {
-  auto* sink = static_cast<PngSink*>(png_get_error_ptr(png));
-  std::snprintf(sink->message, sizeof sink->message, "%s", message ? message : "libpng error");
-  png_longjmp(png, 1);
-}
-
-void on_png_warning(png_structp, png_const_charp) {}
-
-void on_png_write(png_structp png, png_bytep data, png_size_t length) {
-  auto* sink = static_cast<PngSink*>(png_get_io_ptr(png));
-  try {
-    sink->bytes->insert(sink->bytes->end(), data, data + length);
-  } catch (...) {
-    png_error(png, "out of memory while encoding");
-  }
-}
-
-void on_png_flush(png_structp) {}
-
-// Everything the longjmp crosses is plain data owned by the caller.
-bool encode_png(PngSink& sink, int width, int height, png_bytep* rows) {
-  png_structp png =
-      png_create_write_struct(PNG_LIBPNG_VER_STRING, &sink, on_png_error, on_png_warning);
-  if (png == nullptr) return false;
-  png_infop info = png_create_info_struct(png);
-  if (info == nullptr) {
-    png_destroy_write_struct(&png, nullptr);
-    return false;
-  }
-  if (setjmp(png_jmpbuf(png))) {
-    png_destroy_write_struct(&png, &info);
-    return false;
-  }
-  png_set_write_fn(png, &sink, on_png_write, on_png_flush);
-  png_set_IHDR(png, info, static_cast<png_uint_32>(width), static_cast<png_uint_32>(height), 8,
-               PNG_COLOR_TYPE_RGB, PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT,
-               PNG_FILTER_TYPE_DEFAULT);
-  png_write_info(png, info);
-  png_write_image(png, rows);
-  png_write_end(png, info);
-  png_destroy_write_struct(&png, &info);
-  return true;
-}
-
 inline std::uint8_t to_byte(float v) {
   const float c = std::isnan(v) ? 0.0f : std::clamp(v, 0.0f, 1.0f);
   return static_cast<std::uint8_t>(std::lround(c * 255.0f));
@@ -207,22 +153,9 @@ std::string av_message(int code) {
 
 void write_display_png(const fs::path& path, const Image& image) {
   validate_image(image);
-  const int w = image.width;
-  const int h = image.height;
   std::vector<std::uint8_t> pixels;
-  to_rgb24(image, w, h, pixels);
-  std::vector<png_bytep> rows(static_cast<std::size_t>(h));
-  for (int y = 0; y < h; ++y) rows[y] = pixels.data() + static_cast<std::size_t>(y) * w * 3;
-  std::vector<unsigned char> encoded;
-  PngSink sink;
-  sink.bytes = &encoded;
-  if (!encode_png(sink, w, h, rows.data())) {
-    fail_io(path, std::string("PNG encoding failed: ") +
-                      (sink.message[0] != '\0' ? sink.message : "cannot create the encoder"));
-  }
-  io_detail::AtomicFile file(path);
-  file.write(encoded.data(), encoded.size());
-  file.commit();
+  to_rgb24(image, image.width, image.height, pixels);
+  io_detail::write_rgb_png(path, image.width, image.height, 8, pixels.data());
 }
 
 struct MovieWriter::Impl {

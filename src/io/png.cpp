@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "io/atomic_file.hpp"
+#include "io/png_file.hpp"
 #include "volren/error.hpp"
 #include "volren/image_ops.hpp"
 #include "volren/io.hpp"
@@ -84,6 +85,33 @@ bool encode(PngSink& sink, int width, int height, int bit_depth, png_bytep* rows
 
 }  // namespace
 
+namespace io_detail {
+
+void write_rgb_png(const std::filesystem::path& path, int width, int height, int bit_depth,
+                   const unsigned char* pixels) {
+  const std::size_t row_bytes = static_cast<std::size_t>(width) * 3 * (bit_depth / 8);
+  std::vector<png_bytep> rows(static_cast<std::size_t>(height));
+  for (int y = 0; y < height; ++y) {
+    // libpng's row pointers are not const, but writing only reads them.
+    rows[y] = const_cast<png_bytep>(pixels + static_cast<std::size_t>(y) * row_bytes);
+  }
+  std::vector<unsigned char> encoded;
+  PngSink sink;
+  sink.bytes = &encoded;
+  if (!encode(sink, width, height, bit_depth, rows.data())) {
+    if (sink.out_of_memory) {
+      throw Error(ErrorCategory::out_of_host_memory, path.string(), sink.message);
+    }
+    throw Error(ErrorCategory::io, path.string(),
+                std::string("PNG encoding failed: ") + sink.message);
+  }
+  AtomicFile file(path);
+  file.write(encoded.data(), encoded.size());
+  file.commit();
+}
+
+}  // namespace io_detail
+
 void write_png(const std::filesystem::path& path, const Image& image, int bit_depth) {
   if (bit_depth != 8 && bit_depth != 16) {
     throw Error(ErrorCategory::invalid_argument, "bit_depth",
@@ -115,23 +143,7 @@ void write_png(const std::filesystem::path& path, const Image& image, int bit_de
       }
     }
   }
-  std::vector<png_bytep> rows(static_cast<std::size_t>(h));
-  for (int y = 0; y < h; ++y) rows[y] = pixels.data() + static_cast<std::size_t>(y) * row_bytes;
-
-  std::vector<unsigned char> encoded;
-  PngSink sink;
-  sink.bytes = &encoded;
-  if (!encode(sink, w, h, bit_depth, rows.data())) {
-    if (sink.out_of_memory) {
-      throw Error(ErrorCategory::out_of_host_memory, path.string(), sink.message);
-    }
-    throw Error(ErrorCategory::io, path.string(),
-                std::string("PNG encoding failed: ") + sink.message);
-  }
-
-  io_detail::AtomicFile file(path);
-  file.write(encoded.data(), encoded.size());
-  file.commit();
+  io_detail::write_rgb_png(path, w, h, bit_depth, pixels.data());
 }
 
 }  // namespace volren
