@@ -345,8 +345,9 @@ int render_movie(const Job& job, const fs::path& out, OutputKind kind) {
     std::cerr << "volren: note: no H.264 encoder in this libavcodec; writing MPEG-4 Part 2\n";
   }
   const InterruptHandlers interrupt_handlers;
+  // movie.first_number, not `first`: clang before 16 cannot capture a structured binding.
   const auto check_interrupted = [&] {
-    if (g_interrupted) throw interrupted_error(writer, count, out, first);
+    if (g_interrupted) throw interrupted_error(writer, count, out, movie.first_number);
   };
 
   const bool is_mp4 = kind == OutputKind::mp4;
