@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <cstdint>
 #include <iomanip>
 #include <iostream>
@@ -415,6 +416,7 @@ std::vector<Outcome>& outcomes() {
 class AccuracyScenes : public ::testing::TestWithParam<int> {
  public:
   static void TearDownTestSuite() {
+    if (outcomes().empty()) return;  // only the baseline-ISA cases ran
     double worst = 0.0;
     std::string worst_name;
     int mixed = 0;
@@ -442,8 +444,11 @@ class AccuracyScenes : public ::testing::TestWithParam<int> {
   }
 };
 
-TEST_P(AccuracyScenes, CpuMatchesFloat64Reference) {
-  const int index = GetParam();
+// Renders scene `index` on the CPU backend and checks it against the float64
+// reference. baseline_isa: the renderer is created with VOLREN_CPU_BASELINE=1,
+// so it runs the plain x86-64 build of the integrator instead of the
+// x86-64-v3 one the backend picks on CPUs that have AVX2 and FMA.
+void check_against_reference(int index, bool baseline_isa) {
   const SceneConfig config = scene_configs()[static_cast<std::size_t>(index)];
   std::mt19937 rng(1000u + static_cast<unsigned>(index));
   std::vector<Pass> passes;
@@ -459,7 +464,11 @@ TEST_P(AccuracyScenes, CpuMatchesFloat64Reference) {
   camera.distance = config.distance;
   camera.focal_length = config.focal_length;
 
+  if (baseline_isa) {
+    ASSERT_EQ(setenv("VOLREN_CPU_BASELINE", "1", 1), 0);
+  }
   volren::Renderer renderer({.backend = volren::Backend::cpu});
+  if (baseline_isa) unsetenv("VOLREN_CPU_BASELINE");
   const volren::Image img = renderer.render(passes, camera, kWidth, kHeight);
   std::vector<double> margins;
   const std::vector<double> ref =
@@ -483,9 +492,11 @@ TEST_P(AccuracyScenes, CpuMatchesFloat64Reference) {
   // Summed alpha says nothing about termination of one pass: report single passes only.
   const double terminated_share =
       passes.size() == 1 && hit ? static_cast<double>(terminated) / hit : -1.0;
-  outcomes().push_back(
-      {config.name, err, static_cast<double>(hit) / (kWidth * kHeight), terminated_share});
-  RecordProperty("rel_l2", std::to_string(err));
+  if (!baseline_isa) {
+    outcomes().push_back(
+        {config.name, err, static_cast<double>(hit) / (kWidth * kHeight), terminated_share});
+  }
+  ::testing::Test::RecordProperty("rel_l2", std::to_string(err));
 
   if (!(err < kTolerance)) {
     // Explain the failure: the pixels that contribute most, and how close the double
@@ -514,6 +525,12 @@ TEST_P(AccuracyScenes, CpuMatchesFloat64Reference) {
     ADD_FAILURE() << config.name << ": relative L2 error " << err << " >= " << kTolerance << "\n"
                   << msg.str();
   }
+}
+
+TEST_P(AccuracyScenes, CpuMatchesFloat64Reference) { check_against_reference(GetParam(), false); }
+
+TEST_P(AccuracyScenes, CpuBaselineIsaMatchesFloat64Reference) {
+  check_against_reference(GetParam(), true);
 }
 
 INSTANTIATE_TEST_SUITE_P(Accuracy, AccuracyScenes,

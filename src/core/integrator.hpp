@@ -47,13 +47,11 @@ VOLREN_HD_INLINE float angle_between(Vec3 a, Vec3 b) {
 /// Gradient of the unscaled emission volume at world point p (SPEC §5):
 /// central differences at p +- h_axis along the world axes. In box
 /// coordinates that is q +- P.grad_dq (h / 2b), so the sampler can share the
-/// work of each pair of fetches (emission_difference).
+/// work of the six fetches (emission_differences).
 template <class Sampler>
 VOLREN_HD_INLINE Vec3 gradient_at(const PassParams& P, const Sampler& S, Vec3 q) {
   if (P.precomputed_gradient) return S.sample_gradient(q);
-  return {0.5f * S.template emission_difference<0>(q, P.grad_dq.x),
-          0.5f * S.template emission_difference<1>(q, P.grad_dq.y),
-          0.5f * S.template emission_difference<2>(q, P.grad_dq.z)};
+  return 0.5f * S.emission_differences(q, P.grad_dq);
 }
 
 /// Reflected light sum_l r * I_l * K_l * C at one sample, before the factor r
@@ -142,11 +140,13 @@ VOLREN_HD_INLINE Rgba integrate_ray(const PassParams& P, const Sampler& S, const
   const float last = floorf((t1 - t0) / dt);  // NaN fails the test below as well
   const int count = last < static_cast<float>(kMaxSamplesPerRay - 1) ? static_cast<int>(last) + 1
                                                                       : kMaxSamplesPerRay;
+  // q = (p + b) / (2b) (box_from_world) with the three divisions hoisted.
+  const Vec3 inv_2b{0.5f / P.box_half.x, 0.5f / P.box_half.y, 0.5f / P.box_half.z};
   for (int k = 0; k < count; ++k) {
     k = iter.next(k, ray, t0, dt, count);
     if (k >= count) break;
     const Vec3 p = ray.origin + (t0 + static_cast<float>(k) * dt) * ray.dir;
-    const Vec3 q = box_from_world(p, P.box_half);
+    const Vec3 q = hadamard(p + P.box_half, inv_2b);
     float e, a;
     S.sample_emission_absorption(q, e, a);
     a *= P.f_a;

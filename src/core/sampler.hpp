@@ -11,6 +11,13 @@
 #include "core/kernel_params.hpp"
 #include "volren/volume.hpp"
 
+// The host's SSE2 blend of float volumes (x86-64 always has SSE2); device
+// code and other hosts use the scalar blend.
+#if defined(__SSE2__) && !defined(__CUDACC__)
+#include <immintrin.h>
+#define VOLREN_SAMPLER_SSE2 1
+#endif
+
 namespace volren::core {
 
 /// A non-owning view of volume samples in host (or device) memory.
@@ -42,23 +49,61 @@ VOLREN_HD_INLINE int floor_to_int(float x) {
 
 VOLREN_HD_INLINE AxisCell axis_cell(float q, int n) {
   const float fn = static_cast<float>(n);
-  float g = q * fn - 0.5f;
-  // Keep the float->int conversion defined far outside the box; every index
-  // clamps to the same edge voxel there, so the weight does not matter.
+  // g1 = g + 1 with g = q*n - 0.5 the SPEC §2 texel coordinate. Clamped to
+  // [0, n + 1] it is never negative, so truncation is floor (one conversion,
+  // no correction), and the float->int conversion stays defined far outside
+  // the box, where every index clamps to the same edge voxel anyway.
   // (Written as single compares so that they become min/max instructions.)
-  g = g > -1.0f ? g : -1.0f;
-  g = g < fn ? g : fn;
-  const int t = static_cast<int>(g);  // truncation; g >= -1
-  const float ft = static_cast<float>(t);
-  const int i = t - (ft > g);         // floor
+  float g1 = q * fn + 0.5f;
+  g1 = g1 > 0.0f ? g1 : 0.0f;
+  g1 = g1 < fn + 1.0f ? g1 : fn + 1.0f;
+  const int t = static_cast<int>(g1);  // floor(g) + 1
   AxisCell c;
-  c.w = g - (ft > g ? ft - 1.0f : ft);
+  c.w = g1 - static_cast<float>(t);
   const int last = n - 1;
-  const int lo = i > 0 ? i : 0;
-  c.i0 = lo < last ? lo : last;
-  c.i1 = i + 1 < last ? i + 1 : last;  // i >= -1, so i + 1 >= 0
+  const int lo = t - 1;  // floor(g) >= -1
+  c.i0 = lo > 0 ? (lo < last ? lo : last) : 0;
+  c.i1 = t < last ? t : last;
   return c;
 }
+
+/// The cells of q along x, y and z (axis_cell of each coordinate). On the
+/// host the three are computed together in one 4-wide vector (GCC/Clang
+/// vector extensions: the same operations lane by lane, in whatever
+/// instructions the target has).
+struct Cells {
+  AxisCell x, y, z;
+};
+
+#if defined(__GNUC__) && !defined(__CUDACC__)
+namespace vec {
+typedef float f4 __attribute__((vector_size(16)));
+typedef int i4 __attribute__((vector_size(16)));
+}  // namespace vec
+
+VOLREN_HD_INLINE Cells cells_of(Vec3 q, int nx, int ny, int nz) {
+  const vec::i4 n = {nx, ny, nz, 1};
+  const vec::f4 fn = __builtin_convertvector(n, vec::f4);
+  const vec::f4 fn1 = fn + 1.0f;
+  const vec::f4 zero = {0.0f, 0.0f, 0.0f, 0.0f};
+  vec::f4 g1 = vec::f4{q.x, q.y, q.z, 0.0f} * fn + 0.5f;
+  g1 = g1 > zero ? g1 : zero;
+  g1 = g1 < fn1 ? g1 : fn1;
+  const vec::i4 t = __builtin_convertvector(g1, vec::i4);
+  const vec::f4 w = g1 - __builtin_convertvector(t, vec::f4);
+  const vec::i4 last = n - 1;
+  const vec::i4 izero = {0, 0, 0, 0};
+  vec::i4 lo = t - 1;
+  lo = lo > izero ? lo : izero;
+  const vec::i4 i0 = lo < last ? lo : last;
+  const vec::i4 i1 = t < last ? t : last;
+  return {{i0[0], i1[0], w[0]}, {i0[1], i1[1], w[1]}, {i0[2], i1[2], w[2]}};
+}
+#else
+VOLREN_HD_INLINE Cells cells_of(Vec3 q, int nx, int ny, int nz) {
+  return {axis_cell(q.x, nx), axis_cell(q.y, ny), axis_cell(q.z, nz)};
+}
+#endif
 
 template <class T>
 VOLREN_HD_INLINE float normalized_sample(T v);
@@ -76,8 +121,8 @@ VOLREN_HD_INLINE float normalized_sample<std::uint8_t>(std::uint8_t v) {
 VOLREN_HD_INLINE float lerp(float a, float b, float w) { return a + w * (b - a); }
 
 template <class T>
-VOLREN_HD_INLINE float trilinear_typed(const T* d, int nx, int ny, AxisCell cx, AxisCell cy,
-                                       AxisCell cz) {
+VOLREN_HD_INLINE float trilinear_scalar(const T* d, int nx, int ny, AxisCell cx, AxisCell cy,
+                                        AxisCell cz) {
   const long long sx = 1;
   const long long sy = nx;
   const long long sz = static_cast<long long>(nx) * ny;
@@ -98,6 +143,40 @@ VOLREN_HD_INLINE float trilinear_typed(const T* d, int nx, int ny, AxisCell cx, 
   return lerp(lerp(c00, c10, cy.w), lerp(c01, c11, cy.w), cz.w);
 }
 
+template <class T>
+VOLREN_HD_INLINE float trilinear_typed(const T* d, int nx, int ny, AxisCell cx, AxisCell cy,
+                                       AxisCell cz) {
+  return trilinear_scalar(d, nx, ny, cx, cy, cz);
+}
+
+#if defined(VOLREN_SAMPLER_SSE2)
+/// Float volumes on the host: the two x neighbours are adjacent in memory
+/// (except where the x index clamps), so the eight voxels are four 8-byte
+/// loads and the blend is two 4-wide lerps (z, then y) and one scalar lerp
+/// (x). Same weights as the scalar form, blended in another order, so the
+/// result differs from it by float rounding only.
+template <>
+inline float trilinear_typed<float>(const float* d, int nx, int ny, AxisCell cx, AxisCell cy,
+                                    AxisCell cz) {
+  if (cx.i1 != cx.i0 + 1) return trilinear_scalar(d, nx, ny, cx, cy, cz);
+  const long long sy = nx;
+  const long long sz = static_cast<long long>(nx) * ny;
+  const float* base = d + cx.i0;
+  const long long y0 = cy.i0 * sy, y1 = cy.i1 * sy, z0 = cz.i0 * sz, z1 = cz.i1 * sz;
+  // [v000 v100 v010 v110] and [v001 v101 v011 v111] (x, then y, at z0 and z1)
+  __m128 lo = _mm_loadl_pi(_mm_setzero_ps(), reinterpret_cast<const __m64*>(base + y0 + z0));
+  lo = _mm_loadh_pi(lo, reinterpret_cast<const __m64*>(base + y1 + z0));
+  __m128 hi = _mm_loadl_pi(_mm_setzero_ps(), reinterpret_cast<const __m64*>(base + y0 + z1));
+  hi = _mm_loadh_pi(hi, reinterpret_cast<const __m64*>(base + y1 + z1));
+  const __m128 z = _mm_add_ps(lo, _mm_mul_ps(_mm_set1_ps(cz.w), _mm_sub_ps(hi, lo)));
+  const __m128 zy1 = _mm_movehl_ps(z, z);  // the y1 pair
+  const __m128 y = _mm_add_ps(z, _mm_mul_ps(_mm_set1_ps(cy.w), _mm_sub_ps(zy1, z)));
+  const float x0 = _mm_cvtss_f32(y);
+  const float x1 = _mm_cvtss_f32(_mm_shuffle_ps(y, y, 1));
+  return lerp(x0, x1, cx.w);
+}
+#endif
+
 /// Sample `v` at normalized coordinates q with clamp-to-edge.
 VOLREN_HD_INLINE float sample_trilinear(const VolumeView& v, Vec3 q) {
   if (v.nx == 1 && v.ny == 1 && v.nz == 1) {
@@ -107,17 +186,15 @@ VOLREN_HD_INLINE float sample_trilinear(const VolumeView& v, Vec3 q) {
       case SampleType::uint8: return normalized_sample(static_cast<const std::uint8_t*>(v.data)[0]);
     }
   }
-  const AxisCell cx = axis_cell(q.x, v.nx);
-  const AxisCell cy = axis_cell(q.y, v.ny);
-  const AxisCell cz = axis_cell(q.z, v.nz);
+  const Cells c = cells_of(q, v.nx, v.ny, v.nz);
   switch (v.type) {
     case SampleType::uint16:
-      return trilinear_typed(static_cast<const std::uint16_t*>(v.data), v.nx, v.ny, cx, cy, cz);
+      return trilinear_typed(static_cast<const std::uint16_t*>(v.data), v.nx, v.ny, c.x, c.y, c.z);
     case SampleType::uint8:
-      return trilinear_typed(static_cast<const std::uint8_t*>(v.data), v.nx, v.ny, cx, cy, cz);
+      return trilinear_typed(static_cast<const std::uint8_t*>(v.data), v.nx, v.ny, c.x, c.y, c.z);
     case SampleType::float32:
     default:
-      return trilinear_typed(static_cast<const float*>(v.data), v.nx, v.ny, cx, cy, cz);
+      return trilinear_typed(static_cast<const float*>(v.data), v.nx, v.ny, c.x, c.y, c.z);
   }
 }
 
@@ -132,8 +209,8 @@ struct TypedView {
 
 template <class T>
 VOLREN_HD_INLINE float sample_trilinear(const TypedView<T>& v, Vec3 q) {
-  return trilinear_typed(v.data, v.nx, v.ny, axis_cell(q.x, v.nx), axis_cell(q.y, v.ny),
-                         axis_cell(q.z, v.nz));
+  const Cells c = cells_of(q, v.nx, v.ny, v.nz);
+  return trilinear_typed(v.data, v.nx, v.ny, c.x, c.y, c.z);
 }
 
 /// The integrator's sampler interface implemented over VolumeViews. The
@@ -150,22 +227,19 @@ struct SoftwareSamplerT {
   bool absorption_is_emission = false;  ///< one fetch serves both roles
 
   VOLREN_HD_INLINE float sample_emission(Vec3 q) const { return sample_trilinear(emission, q); }
-  /// E(q + dq*e_axis) - E(q - dq*e_axis): the two fetches share the cells of
-  /// the other two axes.
-  template <int Axis>
-  VOLREN_HD_INLINE float emission_difference(Vec3 q, float dq) const {
+  /// (E(q + dq.x*e_x) - E(q - dq.x*e_x), likewise y, z): the central
+  /// differences of core::gradient_at. Each pair shares the cells of the two
+  /// other axes, which are the cells of q itself.
+  VOLREN_HD_INLINE Vec3 emission_differences(Vec3 q, Vec3 dq) const {
     const TypedView<TE>& v = emission;
-    const AxisCell cx = Axis == 0 ? AxisCell{} : axis_cell(q.x, v.nx);
-    const AxisCell cy = Axis == 1 ? AxisCell{} : axis_cell(q.y, v.ny);
-    const AxisCell cz = Axis == 2 ? AxisCell{} : axis_cell(q.z, v.nz);
-    const int n = Axis == 0 ? v.nx : (Axis == 1 ? v.ny : v.nz);
-    const AxisCell plus = axis_cell(q[Axis] + dq, n);
-    const AxisCell minus = axis_cell(q[Axis] - dq, n);
-    const float ep = trilinear_typed(v.data, v.nx, v.ny, Axis == 0 ? plus : cx,
-                                     Axis == 1 ? plus : cy, Axis == 2 ? plus : cz);
-    const float em = trilinear_typed(v.data, v.nx, v.ny, Axis == 0 ? minus : cx,
-                                     Axis == 1 ? minus : cy, Axis == 2 ? minus : cz);
-    return ep - em;
+    const Cells c = cells_of(q, v.nx, v.ny, v.nz);
+    const Cells p = cells_of(q + dq, v.nx, v.ny, v.nz);
+    const Cells m = cells_of(q - dq, v.nx, v.ny, v.nz);
+    auto at = [&v](AxisCell x, AxisCell y, AxisCell z) {
+      return trilinear_typed(v.data, v.nx, v.ny, x, y, z);
+    };
+    return {at(p.x, c.y, c.z) - at(m.x, c.y, c.z), at(c.x, p.y, c.z) - at(c.x, m.y, c.z),
+            at(c.x, c.y, p.z) - at(c.x, c.y, m.z)};
   }
   VOLREN_HD_INLINE void sample_emission_absorption(Vec3 q, float& e, float& a) const {
     e = sample_trilinear(emission, q);

@@ -1,5 +1,6 @@
 // The CPU backend: the shared integrator over image tiles on a thread pool.
 #include <algorithm>
+#include <cstdlib>
 #include <map>
 #include <string>
 
@@ -14,6 +15,53 @@ namespace volren::detail {
 namespace {
 
 constexpr int kTile = 16;
+
+/// Integrates the rays of pixels [x0, x1) x [y0, y1) and adds them to `out`.
+template <class Sampler>
+VOLREN_HD_INLINE void render_tile(const core::PassParams& params, const Sampler& sampler,
+                                  const core::SkipEmptySpace& iterator,
+                                  const core::CameraParams& cam, int x0, int x1, int y0, int y1,
+                                  Image& out) {
+  for (int y = y0; y < y1; ++y) {
+    for (int x = x0; x < x1; ++x) {
+      const core::Rgba c =
+          core::integrate_ray(params, sampler, core::camera_ray(cam, x, y), iterator);
+      float* px = out.pixel(x, y);
+      px[0] += c.r;
+      px[1] += c.g;
+      px[2] += c.b;
+      px[3] += c.a;
+    }
+  }
+}
+
+template <class Sampler>
+void render_tile_baseline(const core::PassParams& params, const Sampler& sampler,
+                          const core::SkipEmptySpace& iterator, const core::CameraParams& cam,
+                          int x0, int x1, int y0, int y1, Image& out) {
+  render_tile(params, sampler, iterator, cam, x0, x1, y0, y1, out);
+}
+
+#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__)
+#define VOLREN_CPU_X86_64_V3 1
+/// The same loop compiled for x86-64-v3 (AVX2, FMA, BMI), chosen at run time
+/// when the CPU has those: fused multiply-adds and min/max/round instructions
+/// make the integrator about 10 % faster. Results differ from the baseline
+/// build by float rounding only (contracted a*b+c); on one machine they are
+/// the same for every thread count.
+template <class Sampler>
+__attribute__((target("arch=x86-64-v3"))) void render_tile_v3(
+    const core::PassParams& params, const Sampler& sampler, const core::SkipEmptySpace& iterator,
+    const core::CameraParams& cam, int x0, int x1, int y0, int y1, Image& out) {
+  render_tile(params, sampler, iterator, cam, x0, x1, y0, y1, out);
+}
+
+bool cpu_has_x86_64_v3() {
+  __builtin_cpu_init();
+  return __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma") &&
+         __builtin_cpu_supports("bmi2") && __builtin_cpu_supports("movbe");
+}
+#endif
 
 core::VolumeView view_of(const Volume& v) {
   const Dims d = v.dims();
@@ -88,17 +136,13 @@ class CpuBackend final : public BackendImpl {
       const int y0 = static_cast<int>(tile / tiles_x) * kTile;
       const int x1 = std::min(x0 + kTile, scene.width);
       const int y1 = std::min(y0 + kTile, scene.height);
-      for (int y = y0; y < y1; ++y) {
-        for (int x = x0; x < x1; ++x) {
-          const core::Rgba c =
-              core::integrate_ray(params, sampler, core::camera_ray(cam, x, y), iterator);
-          float* px = out.pixel(x, y);
-          px[0] += c.r;
-          px[1] += c.g;
-          px[2] += c.b;
-          px[3] += c.a;
-        }
+#if defined(VOLREN_CPU_X86_64_V3)
+      if (use_v3_) {
+        render_tile_v3(params, sampler, iterator, cam, x0, x1, y0, y1, out);
+        return;
       }
+#endif
+      render_tile_baseline(params, sampler, iterator, cam, x0, x1, y0, y1, out);
     });
   }
 
@@ -118,6 +162,10 @@ class CpuBackend final : public BackendImpl {
   }
 
   cpu::ThreadPool pool_;
+#if defined(VOLREN_CPU_X86_64_V3)
+  /// VOLREN_CPU_BASELINE=1 keeps the baseline x86-64 code (for measuring).
+  bool use_v3_ = cpu_has_x86_64_v3() && std::getenv("VOLREN_CPU_BASELINE") == nullptr;
+#endif
   std::map<std::uint64_t, core::OccupancyData> occupancy_;
 };
 

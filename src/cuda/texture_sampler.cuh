@@ -36,14 +36,12 @@ struct TextureSampler {
   bool absorption_is_emission = false;  ///< one fetch serves both roles
 
   __device__ __forceinline__ float sample_emission(Vec3 q) const { return emission.fetch(q); }
-  /// E(q + dq*e_axis) - E(q - dq*e_axis) (central differences, see core::gradient_at).
-  template <int Axis>
-  __device__ __forceinline__ float emission_difference(Vec3 q, float dq) const {
-    Vec3 plus = q, minus = q;
-    if (Axis == 0) { plus.x += dq; minus.x -= dq; }
-    if (Axis == 1) { plus.y += dq; minus.y -= dq; }
-    if (Axis == 2) { plus.z += dq; minus.z -= dq; }
-    return emission.fetch(plus) - emission.fetch(minus);
+  /// (E(q + dq.x*e_x) - E(q - dq.x*e_x), likewise y, z): the central
+  /// differences of core::gradient_at.
+  __device__ __forceinline__ Vec3 emission_differences(Vec3 q, Vec3 dq) const {
+    return {emission.fetch({q.x + dq.x, q.y, q.z}) - emission.fetch({q.x - dq.x, q.y, q.z}),
+            emission.fetch({q.x, q.y + dq.y, q.z}) - emission.fetch({q.x, q.y - dq.y, q.z}),
+            emission.fetch({q.x, q.y, q.z + dq.z}) - emission.fetch({q.x, q.y, q.z - dq.z})};
   }
   __device__ __forceinline__ void sample_emission_absorption(Vec3 q, float& e, float& a) const {
     e = emission.fetch(q);
