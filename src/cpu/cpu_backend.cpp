@@ -45,10 +45,11 @@ void render_tile_baseline(const core::PassParams& params, const Sampler& sampler
 #if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__)
 #define VOLREN_CPU_X86_64_V3 1
 /// The same loop compiled for x86-64-v3 (AVX2, FMA, BMI), chosen at run time
-/// when the CPU has those: fused multiply-adds and min/max/round instructions
-/// make the integrator about 10 % faster. Results differ from the baseline
-/// build by float rounding only (contracted a*b+c); on one machine they are
-/// the same for every thread count.
+/// when the CPU has those: fused multiply-adds and wider min/max/convert
+/// instructions make the integrator about 20 % faster (bench/RESULTS.md).
+/// Results differ from the baseline build by float rounding only (contracted
+/// a*b+c); on one machine they are the same for every thread count. (GCC
+/// only; other compilers build the baseline loop alone.)
 template <class Sampler>
 __attribute__((target("arch=x86-64-v3"))) void render_tile_v3(
     const core::PassParams& params, const Sampler& sampler, const core::SkipEmptySpace& iterator,
