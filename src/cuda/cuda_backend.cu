@@ -9,6 +9,7 @@
 #include <cuda_runtime.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cstdlib>
 #include <cstring>
 #include <map>
@@ -28,6 +29,24 @@
 
 namespace volren {
 namespace cuda {
+
+namespace {
+/// Allocations left to succeed before the injected failure; < 0: none armed.
+std::atomic<int> g_allocations_before_fault{-1};
+}  // namespace
+
+bool allocation_fault_injected() noexcept {
+  int left = g_allocations_before_fault.load(std::memory_order_relaxed);
+  while (left >= 0) {
+    // left == 0: this allocation fails and the hook disarms; otherwise count it.
+    if (g_allocations_before_fault.compare_exchange_weak(left, left - 1,
+                                                         std::memory_order_relaxed)) {
+      return left == 0;
+    }
+  }
+  return false;
+}
+
 namespace {
 
 /// Threads per block. The kernel is persistent: the grid fills the device
@@ -112,7 +131,7 @@ class DeviceBuffer {
   void reserve(std::size_t count) {
     if (count <= capacity_) return;
     release();
-    VOLREN_CUDA_CHECK(cudaMalloc(&data_, count * sizeof(T)));
+    VOLREN_CUDA_CHECK_ALLOC(cudaMalloc(&data_, count * sizeof(T)));
     capacity_ = count;
   }
   void release() noexcept {
@@ -451,6 +470,11 @@ std::unique_ptr<BackendImpl> make_cuda_backend(int device) {
                     std::to_string(count) + " usable CUDA device(s))");
   }
   return std::make_unique<cuda::CudaBackend>(device);
+}
+
+void cuda_fail_allocation_after(int successes) noexcept {
+  cuda::g_allocations_before_fault.store(successes < 0 ? -1 : successes,
+                                         std::memory_order_relaxed);
 }
 
 CudaFrameTimings cuda_frame_timings(const BackendImpl& backend) {

@@ -18,4 +18,11 @@ struct CudaFrameTimings {
 /// `backend` is not the CUDA backend.
 CudaFrameTimings cuda_frame_timings(const BackendImpl& backend);
 
+/// Fault injection for tests: after `successes` more device or pinned-host
+/// allocations succeed, the next one fails with cudaErrorMemoryAllocation as
+/// if the card had run out (without calling the runtime). A negative value
+/// disarms it (the default). Process-wide; not for use while rendering on
+/// other threads.
+void cuda_fail_allocation_after(int successes) noexcept;
+
 }  // namespace volren::detail

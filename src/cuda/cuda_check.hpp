@@ -31,6 +31,10 @@ inline void check(cudaError_t err, const char* call, const char* file, int line)
   if (err != cudaSuccess) throw_cuda_error(err, call, file, line);
 }
 
+/// True when the allocation about to be made must fail (see
+/// detail::cuda_fail_allocation_after); counts the allocations otherwise.
+bool allocation_fault_injected() noexcept;
+
 inline void check_nothrow(cudaError_t err) noexcept {
   if (err != cudaSuccess) (void)cudaGetLastError();
 }
@@ -42,3 +46,9 @@ inline void check_nothrow(cudaError_t err) noexcept {
 #define VOLREN_CUDA_CHECK_LAUNCH(what) \
   ::volren::cuda::check(cudaGetLastError(), "launch of " what, __FILE__, __LINE__)
 #define VOLREN_CUDA_CHECK_NOTHROW(call) ::volren::cuda::check_nothrow(call)
+/// VOLREN_CUDA_CHECK for an allocation: honours the test hook
+/// detail::cuda_fail_allocation_after (the runtime is not called then).
+#define VOLREN_CUDA_CHECK_ALLOC(call)                                                         \
+  ::volren::cuda::check(                                                                      \
+      ::volren::cuda::allocation_fault_injected() ? cudaErrorMemoryAllocation : (call), #call, \
+      __FILE__, __LINE__)

@@ -93,7 +93,7 @@ void StagingBuffers::reserve(std::size_t bytes) {
   release();
   for (Slot& s : slots_) {
     VOLREN_CUDA_CHECK(cudaEventCreateWithFlags(&s.done, cudaEventDisableTiming));
-    VOLREN_CUDA_CHECK(cudaHostAlloc(&s.host, bytes, cudaHostAllocDefault));
+    VOLREN_CUDA_CHECK_ALLOC(cudaHostAlloc(&s.host, bytes, cudaHostAllocDefault));
   }
   capacity_ = bytes;
 }
@@ -145,7 +145,7 @@ std::size_t StagingBuffers::upload(const Volume& volume, const Box& box, cudaArr
 
 DeviceVolume::DeviceVolume(Dims dims, SampleType type) {
   const cudaChannelFormatDesc desc = channel_desc(type);
-  VOLREN_CUDA_CHECK(cudaMalloc3DArray(&array_, &desc, make_cudaExtent(dims.x, dims.y, dims.z), 0));
+  VOLREN_CUDA_CHECK_ALLOC(cudaMalloc3DArray(&array_, &desc, make_cudaExtent(dims.x, dims.y, dims.z), 0));
   cudaResourceDesc res{};
   res.resType = cudaResourceTypeArray;
   res.res.array.array = array_;

@@ -76,8 +76,8 @@ void DeviceOccupancy::build(std::uint64_t id, std::uint64_t version, cudaArray_t
     mz_ = cells_along(n.z);
     cell_bytes_ = static_cast<std::size_t>(mx_) * my_ * mz_;
     sub_bytes_ = cell_bytes_ * kSub * kSub * kSub;
-    VOLREN_CUDA_CHECK(cudaMalloc(&cells_, cell_bytes_));
-    VOLREN_CUDA_CHECK(cudaMalloc(&sub_, sub_bytes_));
+    VOLREN_CUDA_CHECK_ALLOC(cudaMalloc(&cells_, cell_bytes_));
+    VOLREN_CUDA_CHECK_ALLOC(cudaMalloc(&sub_, sub_bytes_));
     dims_ = n;
   }
   {

@@ -16,6 +16,9 @@
 
 #include "gpu/gpu_scenes.hpp"
 #include "volren/volren.hpp"
+#if defined(VOLREN_HAVE_CUDA)
+#include "cuda/cuda_backend.hpp"
+#endif
 
 namespace volren::gpu_test {
 namespace {
@@ -323,6 +326,43 @@ TEST(CudaMemory, VolumeLargerThanFreeMemoryFailsAndLeavesCacheIntact) {
   Renderer cpu = cpu_renderer();
   EXPECT_LT(relative_l2(again, cpu.render(fp.pass, turned(15), 40, 30)), 1e-2);
 }
+
+#if defined(VOLREN_HAVE_CUDA)
+// A device allocation that fails past the free-memory check (an injected
+// cudaErrorMemoryAllocation, detail::cuda_fail_allocation_after) at each
+// point of a frame that brings new volumes (their arrays, the occupancy grid):
+// the render throws out_of_device_memory, and afterwards the renderer renders
+// the resident scene bit for bit as before and the new scene correctly.
+TEST(CudaFaults, InjectedAllocationFailureLeavesTheRendererUsable) {
+  VOLREN_REQUIRE_CUDA();
+  FullPass fp;
+  Renderer r = cuda_renderer();
+  Renderer cpu = cpu_renderer();
+  const Image first = r.render(fp.pass, turned(15), 40, 30);
+  int failures = 0;
+  for (int successes = 0; successes <= 4; ++successes) {
+    SCOPED_TRACE("allocation " + std::to_string(successes + 1) + " of the frame fails");
+    Pass other = fp.pass;  // new identities: the frame must allocate
+    other.emission = fp.e.clone();
+    other.absorption = fp.a.clone();
+    detail::cuda_fail_allocation_after(successes);
+    bool threw = false;
+    try {
+      (void)r.render(other, turned(15), 40, 30);
+    } catch (const Error& e) {
+      threw = true;
+      EXPECT_EQ(e.category(), ErrorCategory::out_of_device_memory) << e.what();
+    }
+    detail::cuda_fail_allocation_after(-1);
+    failures += threw ? 1 : 0;
+    EXPECT_TRUE(same_pixels(first, r.render(fp.pass, turned(15), 40, 30)));
+    const Image g = r.render(other, turned(15), 40, 30);
+    EXPECT_TRUE(all_finite(g));
+    EXPECT_LT(relative_l2(g, cpu.render(other, turned(15), 40, 30)), 1e-2);
+  }
+  EXPECT_GE(failures, 2) << "the frames made fewer allocations than the test injects into";
+}
+#endif
 
 TEST(CudaMemory, ThousandFramesLeaveFreeMemoryUnchanged) {
   VOLREN_REQUIRE_CUDA();
