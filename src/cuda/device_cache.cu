@@ -145,7 +145,8 @@ std::size_t StagingBuffers::upload(const Volume& volume, const Box& box, cudaArr
 
 DeviceVolume::DeviceVolume(Dims dims, SampleType type) {
   const cudaChannelFormatDesc desc = channel_desc(type);
-  VOLREN_CUDA_CHECK_ALLOC(cudaMalloc3DArray(&array_, &desc, make_cudaExtent(dims.x, dims.y, dims.z), 0));
+  VOLREN_CUDA_CHECK_ALLOC(
+      cudaMalloc3DArray(&array_, &desc, make_cudaExtent(dims.x, dims.y, dims.z), 0));
   cudaResourceDesc res{};
   res.resType = cudaResourceTypeArray;
   res.res.array.array = array_;
