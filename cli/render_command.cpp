@@ -17,12 +17,10 @@
 #include <csignal>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <iostream>
 #include <limits>
 #include <nlohmann/json.hpp>
 #include <optional>
-#include <sstream>
 #include <string>
 #include <vector>
 
@@ -104,20 +102,6 @@ void print_warnings(volren::Renderer& renderer) {
   for (const volren::Warning& w : renderer.take_warnings()) {
     std::cerr << "volren: warning: " << w.message << "\n";
   }
-}
-
-std::string read_text(const fs::path& path) {
-  std::error_code ec;
-  if (!fs::is_regular_file(path, ec)) {
-    throw Error(ErrorCategory::io, path.string(),
-                fs::exists(path, ec) ? "is not a regular file" : "no such file");
-  }
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw Error(ErrorCategory::io, path.string(), "cannot open for reading");
-  std::ostringstream text;
-  text << in.rdbuf();
-  if (in.bad()) throw Error(ErrorCategory::io, path.string(), "read failed");
-  return text.str();
 }
 
 /// [first, last) from "A:B", "A:", ":B" or "A" (one frame), within [0, frames).
@@ -525,7 +509,7 @@ int RenderCommand::run() const {
   }
 
   const fs::path scene_path = args.scene;
-  std::string text = read_text(scene_path);
+  std::string text = volren::read_text_file(scene_path);
   // Variants are chosen by the backend, so with variants the renderer comes first; a scene
   // that does not parse as JSON goes straight to parse_scene, which reports where.
   nlohmann::json root = nlohmann::json::parse(text, nullptr, false);

@@ -40,4 +40,8 @@ void write_raw(const std::filesystem::path& path, const Volume& volume);
 /// Writes `text` as the whole file, atomically like the other writers (scene files, reports).
 void write_text_file(const std::filesystem::path& path, std::string_view text);
 
+/// The whole file as text; Error(io) naming `path` when it is missing, not a regular file, or
+/// cannot be read.
+std::string read_text_file(const std::filesystem::path& path);
+
 }  // namespace volren

@@ -3,6 +3,8 @@
 
 #include <cerrno>
 #include <cstring>
+#include <fstream>
+#include <sstream>
 #include <string>
 #include <system_error>
 #include <utility>
@@ -113,6 +115,20 @@ void write_text_file(const std::filesystem::path& path, std::string_view text) {
   io_detail::AtomicFile file(path);
   file.write(text.data(), text.size());
   file.commit();
+}
+
+std::string read_text_file(const std::filesystem::path& path) {
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec)) {
+    throw Error(ErrorCategory::io, path.string(),
+                std::filesystem::exists(path, ec) ? "is not a regular file" : "no such file");
+  }
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw Error(ErrorCategory::io, path.string(), "cannot open for reading");
+  std::ostringstream text;
+  text << in.rdbuf();
+  if (in.bad()) throw Error(ErrorCategory::io, path.string(), "read failed");
+  return text.str();
 }
 
 }  // namespace volren

@@ -7,11 +7,9 @@
 #include "volren/scene.hpp"
 
 #include <cstdint>
-#include <fstream>
 #include <limits>
 #include <nlohmann/json.hpp>
 #include <set>
-#include <sstream>
 #include <string>
 #include <tuple>
 #include <utility>
@@ -424,18 +422,8 @@ Scene parse_scene(std::string_view json_text, const fs::path& base_dir) {
 }
 
 Scene load_scene(const fs::path& path) {
-  std::error_code ec;
-  if (!fs::is_regular_file(path, ec)) {
-    throw Error(ErrorCategory::io, path.string(),
-                fs::exists(path, ec) ? "is not a regular file" : "no such file");
-  }
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw Error(ErrorCategory::io, path.string(), "cannot open for reading");
-  std::ostringstream text;
-  text << in.rdbuf();
-  if (in.bad()) throw Error(ErrorCategory::io, path.string(), "read failed");
   // An empty base keeps relative names relative to the working directory, like the scene's.
-  return parse_scene(text.str(), path.parent_path());
+  return parse_scene(read_text_file(path), path.parent_path());
 }
 
 }  // namespace volren
