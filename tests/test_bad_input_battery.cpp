@@ -26,6 +26,7 @@
 #include <string>
 #include <vector>
 
+#include "support/cli_run.hpp"
 #include "support/scratch_dir.hpp"
 #include "volren/formats.hpp"
 #include "volren/io.hpp"
@@ -564,27 +565,9 @@ TEST_P(BadInput, SceneFile) {
 
 #if defined(VOLREN_CLI_PATH)
 
-std::string quote(const std::string& s) {
-  std::string q = "'";
-  for (char ch : s) q += ch == '\'' ? std::string("'\\''") : std::string(1, ch);
-  return q + "'";
-}
-
-struct CliResult {
-  int exit_code = -1;
-  std::string err;
-};
-
-CliResult run_cli(const ScratchDir& dir, const std::string& args) {
-  const fs::path err = dir / "stderr.log";
-  const std::string cmd = quote(VOLREN_CLI_PATH) + " " + args + " >/dev/null 2>" + quote(err.string());
-  const int status = std::system(cmd.c_str());
-  CliResult r;
-  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  r.err = ScratchDir::read(err);
-  fs::remove(err);
-  return r;
-}
+using volren::test::CliRun;
+using volren::test::run_cli;
+using volren::test::shell_quote;
 
 TEST_P(BadInput, Cli) {
   const Case& c = cases()[GetParam()];
@@ -592,8 +575,8 @@ TEST_P(BadInput, Cli) {
   ScratchDir dir;
   const fs::path scene_path = write_scene(dir, c);
   const fs::path out = dir / "out.npy";
-  const CliResult r = run_cli(dir, "render " + quote(scene_path.string()) + " -o " +
-                                       quote(out.string()) + " " + c.cli_args);
+  const CliRun r = run_cli(dir, "render " + shell_quote(scene_path.string()) + " -o " +
+                                       shell_quote(out.string()) + " " + c.cli_args);
   EXPECT_EQ(r.exit_code, c.cli_exit) << c.name << ": " << r.err;
   EXPECT_TRUE(contains(r.err, "volren: error: ")) << c.name << ": " << r.err;
   EXPECT_TRUE(contains(r.err, c.scene_what)) << c.name << ": " << r.err;
@@ -604,7 +587,7 @@ TEST(BadInputCli, ValidSceneRendersAfterTheBattery) {
   ScratchDir dir;
   const fs::path scene_path = write_scene(dir, Case{.name = "valid"});
   const fs::path out = dir / "out.npy";
-  const CliResult r = run_cli(dir, "render " + quote(scene_path.string()) + " -o " + quote(out.string()));
+  const CliRun r = run_cli(dir, "render " + shell_quote(scene_path.string()) + " -o " + shell_quote(out.string()));
   ASSERT_EQ(r.exit_code, 0) << r.err;
   // The CLI renders what the API renders for the twin scene (bit for bit: same CPU code).
   Renderer renderer{volren::RendererOptions{volren::Backend::cpu, 0, 0}};
@@ -680,7 +663,7 @@ ref = restore(VolumeRender('Backend', 'cpu'), d).render();
   const fs::path script = dir.write("battery.m", m);
   const fs::path out = dir / "out.txt";
   const std::string cmd = "octave-cli --no-gui --norc --quiet --eval \"run('" + script.string() +
-                          "')\" >" + quote(out.string()) + " 2>&1";
+                          "')\" >" + shell_quote(out.string()) + " 2>&1";
   const int status = std::system(cmd.c_str());
   const std::string text = ScratchDir::read(out);
   ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << text;

@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <string>
 
+#include "support/cli_run.hpp"
 #include "support/scratch_dir.hpp"
 #include "volren/image.hpp"
 #include "volren/io.hpp"
@@ -19,33 +20,9 @@ using volren::test::ScratchDir;
 
 #if defined(VOLREN_CLI_PATH)
 
-struct Result {
-  int exit_code = -1;
-  std::string out;
-  std::string err;
-};
-
-std::string quote(const std::string& s) {
-  std::string q = "'";
-  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return q + "'";
-}
-
-// Runs `volren ARGS` with stdout and stderr captured in files of `dir`.
-Result run_cli(const ScratchDir& dir, const std::string& args) {
-  const fs::path out = dir / "stdout.txt";
-  const fs::path err = dir / "stderr.txt";
-  const std::string cmd = quote(VOLREN_CLI_PATH) + " " + args + " >" + quote(out.string()) + " 2>" +
-                          quote(err.string());
-  const int status = std::system(cmd.c_str());
-  Result r;
-  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  r.out = ScratchDir::read(out);
-  r.err = ScratchDir::read(err);
-  fs::remove(out);
-  fs::remove(err);
-  return r;
-}
+using volren::test::CliRun;
+using volren::test::run_cli;
+using volren::test::shell_quote;
 
 bool contains(const std::string& s, const std::string& part) {
   return s.find(part) != std::string::npos;
@@ -58,8 +35,9 @@ fs::path example(const char* name) {
 TEST(CliRender, ConstantCubeToNpyMatchesClosedForm) {
   ScratchDir dir;
   const fs::path out = dir / "cube.npy";
-  const Result r = run_cli(dir, "render " + quote(example("constant_cube.json").string()) + " -o " +
-                                    quote(out.string()) + " --backend cpu --threads 2");
+  const CliRun r =
+      run_cli(dir, "render " + shell_quote(example("constant_cube.json").string()) + " -o " +
+                       shell_quote(out.string()) + " --backend cpu --threads 2");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   // No lights and no illumination table: the renderer warns, the CLI passes it on.
   EXPECT_TRUE(contains(r.err, "volren: warning: ")) << r.err;
@@ -95,9 +73,9 @@ TEST(CliRender, ConstantCubeToNpyMatchesClosedForm) {
 TEST(CliRender, PngOutputAndVerbose) {
   ScratchDir dir;
   const fs::path out = dir / "cube.png";
-  const Result r =
-      run_cli(dir, "render " + quote(example("constant_cube.json").string()) + " -o " +
-                       quote(out.string()) + " --backend cpu --width 20 --height 10 --verbose");
+  const CliRun r = run_cli(dir, "render " + shell_quote(example("constant_cube.json").string()) +
+                                    " -o " + shell_quote(out.string()) +
+                                    " --backend cpu --width 20 --height 10 --verbose");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_TRUE(contains(r.err, "cpu")) << r.err;
   EXPECT_TRUE(contains(r.err, "20x10")) << r.err;
@@ -117,20 +95,20 @@ TEST(CliRender, PngOutputAndVerbose) {
 
 TEST(CliHelp, ListsOptions) {
   ScratchDir dir;
-  const Result r = run_cli(dir, "render --help");
+  const CliRun r = run_cli(dir, "render --help");
   EXPECT_EQ(r.exit_code, 0);
   for (const char* opt : {"--backend", "--threads", "--device", "-o", "--output", "--width",
                           "--height", "--verbose"}) {
     EXPECT_TRUE(contains(r.out, opt)) << opt << " missing from:\n" << r.out;
   }
-  const Result p = run_cli(dir, "phantom --help");
+  const CliRun p = run_cli(dir, "phantom --help");
   EXPECT_EQ(p.exit_code, 0);
   EXPECT_TRUE(contains(p.out, "--size")) << p.out;
   EXPECT_TRUE(contains(p.out, "--seed")) << p.out;
-  const Result top = run_cli(dir, "--help");
+  const CliRun top = run_cli(dir, "--help");
   EXPECT_EQ(top.exit_code, 0);
   EXPECT_TRUE(contains(top.out, "render") && contains(top.out, "phantom")) << top.out;
-  const Result v = run_cli(dir, "--version");
+  const CliRun v = run_cli(dir, "--version");
   EXPECT_EQ(v.exit_code, 0);
   EXPECT_TRUE(contains(v.out, "volren ")) << v.out;
 }
@@ -140,31 +118,32 @@ TEST(CliErrors, BadSceneExitsTwoWithKeyPath) {
   const fs::path scene = dir.write("bad.json", R"({"image": {"width": 4, "height": 4},
     "volumes": {"v": {"constant": 1}},
     "passes": [{"emission": "v", "absorption": "v", "factors": {"emission": "lots"}}]})");
-  const Result r = run_cli(dir, "render " + quote(scene.string()) + " -o " +
-                                    quote((dir / "x.npy").string()) + " --backend cpu");
+  const CliRun r = run_cli(dir, "render " + shell_quote(scene.string()) + " -o " +
+                                    shell_quote((dir / "x.npy").string()) + " --backend cpu");
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_TRUE(contains(r.err, "volren: error: ")) << r.err;
   EXPECT_TRUE(contains(r.err, "passes[0].factors.emission")) << r.err;
   EXPECT_FALSE(fs::exists(dir / "x.npy"));
 
-  const Result missing = run_cli(dir, "render " + quote((dir / "nope.json").string()) + " -o " +
-                                          quote((dir / "x.npy").string()));
+  const CliRun missing = run_cli(dir, "render " + shell_quote((dir / "nope.json").string()) +
+                                          " -o " + shell_quote((dir / "x.npy").string()));
   EXPECT_EQ(missing.exit_code, 2);
   EXPECT_TRUE(contains(missing.err, "nope.json")) << missing.err;
 }
 
 TEST(CliErrors, UnknownOutputExtensionAndUsage) {
   ScratchDir dir;
-  const Result r = run_cli(dir, "render " + quote(example("constant_cube.json").string()) + " -o " +
-                                    quote((dir / "out.tiff").string()));
+  const CliRun r = run_cli(dir, "render " + shell_quote(example("constant_cube.json").string()) +
+                                    " -o " + shell_quote((dir / "out.tiff").string()));
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_TRUE(contains(r.err, ".tiff")) << r.err;
   EXPECT_FALSE(fs::exists(dir / "out.tiff"));
 
   EXPECT_EQ(run_cli(dir, "render").exit_code, 2);  // missing scene and -o
   EXPECT_EQ(run_cli(dir, "frobnicate").exit_code, 2);
-  const Result threads = run_cli(
-      dir, "render " + quote(example("constant_cube.json").string()) + " -o x.npy --threads -3");
+  const CliRun threads =
+      run_cli(dir, "render " + shell_quote(example("constant_cube.json").string()) +
+                       " -o x.npy --threads -3");
   EXPECT_EQ(threads.exit_code, 2);
   EXPECT_TRUE(contains(threads.err, "volren: error: ")) << threads.err;
 }
@@ -172,7 +151,7 @@ TEST(CliErrors, UnknownOutputExtensionAndUsage) {
 TEST(CliPhantom, WritesVolumesAndARenderableScene) {
   ScratchDir dir;
   const fs::path prefix = dir / "ph";
-  const Result r = run_cli(dir, "phantom " + quote(prefix.string()) + " --size 40 25 25");
+  const CliRun r = run_cli(dir, "phantom " + shell_quote(prefix.string()) + " --size 40 25 25");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const std::uintmax_t bytes = 40u * 25u * 25u * 4u;  // float32
   EXPECT_EQ(fs::file_size(dir / "ph_anatomy.raw"), bytes);
@@ -201,8 +180,8 @@ TEST(CliPhantom, WritesVolumesAndARenderableScene) {
   EXPECT_EQ(p.lights[0].color, (volren::Vec3{1.0f, 1.0f, 1.0f}));
   EXPECT_FLOAT_EQ(p.opacity_threshold, 0.95f);
 
-  const Result render = run_cli(dir, "render " + quote((dir / "ph.json").string()) + " -o " +
-                                         quote((dir / "ph.npy").string()) + " --backend cpu");
+  const CliRun render = run_cli(dir, "render " + shell_quote((dir / "ph.json").string()) + " -o " +
+                                         shell_quote((dir / "ph.npy").string()) + " --backend cpu");
   ASSERT_EQ(render.exit_code, 0) << render.err;
   const volren::Image img = volren::read_npy(dir / "ph.npy");
   EXPECT_EQ(img.width, 40);

@@ -19,6 +19,7 @@
 #include <string>
 #include <vector>
 
+#include "support/cli_run.hpp"
 #include "support/scratch_dir.hpp"
 #include "volren/error.hpp"
 #include "volren/formats.hpp"
@@ -109,7 +110,8 @@ ChildResult run_limited(const std::function<void()>& write) {
   close(fds[1]);
   std::string text;
   char buf[512];
-  for (ssize_t n; (n = read(fds[0], buf, sizeof buf)) > 0;) text.append(buf, static_cast<std::size_t>(n));
+  for (ssize_t n; (n = read(fds[0], buf, sizeof buf)) > 0;)
+    text.append(buf, static_cast<std::size_t>(n));
   close(fds[0]);
   int status = 0;
   waitpid(pid, &status, 0);
@@ -140,19 +142,19 @@ struct Writer {
 
 std::vector<Writer> writers() {
   const volren::Image image = noisy_image(128, 128);  // 256 KiB of floats, 48 KiB as 8-bit PNG
-  const volren::Volume volume = noisy_volume();     // 32 KiB of floats
+  const volren::Volume volume = noisy_volume();       // 32 KiB of floats
   std::vector<Writer> w;
   w.push_back({"npy", "out.npy", true, [=](const fs::path& p) { volren::write_npy(p, image); }});
-  w.push_back({"png8", "out.png", true, [=](const fs::path& p) { volren::write_png(p, image, 8); }});
-  w.push_back({"png16", "out.png", true, [=](const fs::path& p) { volren::write_png(p, image, 16); }});
+  w.push_back(
+      {"png8", "out.png", true, [=](const fs::path& p) { volren::write_png(p, image, 8); }});
+  w.push_back(
+      {"png16", "out.png", true, [=](const fs::path& p) { volren::write_png(p, image, 16); }});
   w.push_back({"display_png", "out.png", true,
                [=](const fs::path& p) { volren::write_display_png(p, image); }});
   w.push_back({"raw", "out.raw", true, [=](const fs::path& p) { volren::write_raw(p, volume); }});
-  w.push_back({"text", "out.json", true, [](const fs::path& p) {
-                 volren::write_text_file(p, std::string(64 * 1024, 'x'));
-               }});
-  w.push_back({"hdf5", "out.h5", volren::have_hdf5(),
-               [=](const fs::path& p) {
+  w.push_back({"text", "out.json", true,
+               [](const fs::path& p) { volren::write_text_file(p, std::string(64 * 1024, 'x')); }});
+  w.push_back({"hdf5", "out.h5", volren::have_hdf5(), [=](const fs::path& p) {
                  // The overload that replaces a file (the other one adds to an HDF5 file).
                  volren::write_hdf5(p, std::vector<volren::Hdf5Dataset>{{"/volume", volume, {}}});
                }});
@@ -164,7 +166,8 @@ std::vector<Writer> writers() {
                [=](const fs::path& p) { volren::write_nrrd(p, volume); }});
   w.push_back({"mp4", "out.mp4", volren::MovieWriter::mp4_supported(), [=](const fs::path& p) {
                  volren::MovieWriter movie(p, 128, 128, 24.0);
-                 for (std::uint32_t i = 0; i < 8; ++i) movie.add_frame(noisy_image(128, 128, 100u + i));
+                 for (std::uint32_t i = 0; i < 8; ++i)
+                   movie.add_frame(noisy_image(128, 128, 100u + i));
                  movie.close();
                }});
   return w;
@@ -228,11 +231,7 @@ TEST(WriterErrors, MissingDirectoryAndDirectoryTargetNameTheFile) {
 
 #if defined(VOLREN_CLI_PATH)
 
-std::string quote(const std::string& s) {
-  std::string q = "'";
-  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return q + "'";
-}
+using volren::test::shell_quote;
 
 struct CliResult {
   int exit_code = -1;
@@ -244,9 +243,9 @@ CliResult run_cli_limited(const ScratchDir& dir, const std::string& args, bool i
   const fs::path err = dir / "stderr.txt.log";
   // The limit is in 512- or 1024-byte blocks depending on the shell: 4 is far below any output.
   // stderr is redirected before the limit applies to the CLI only (a subshell).
-  const std::string cmd = "(" + std::string(ignore_xfsz ? "trap '' XFSZ; " : "") + "ulimit -f 4; exec " +
-                          quote(VOLREN_CLI_PATH) + " " + args + ") 2>" + quote(err.string()) +
-                          " >/dev/null";
+  const std::string cmd = "(" + std::string(ignore_xfsz ? "trap '' XFSZ; " : "") +
+                          "ulimit -f 4; exec " + shell_quote(VOLREN_CLI_PATH) + " " + args +
+                          ") 2>" + shell_quote(err.string()) + " >/dev/null";
   const int status = std::system(cmd.c_str());
   CliResult r;
   if (WIFEXITED(status)) {
@@ -269,8 +268,9 @@ TEST(CliFailure, FullOutputExitsTwoNamingTheFileAndKeepsTheOldOne) {
     const fs::path out = dir.write(name, kGood);
     // The CLI itself ignores SIGXFSZ, so it needs no help from the shell.
     const CliResult r = run_cli_limited(
-        dir, "render " + quote(example("constant_cube.json").string()) + " -o " + quote(out.string()) +
-                 " --backend cpu --threads 1 --width 256 --height 256",
+        dir,
+        "render " + shell_quote(example("constant_cube.json").string()) + " -o " +
+            shell_quote(out.string()) + " --backend cpu --threads 1 --width 256 --height 256",
         false);
     EXPECT_EQ(r.signal, 0) << "killed by signal " << r.signal << "; " << r.err;
     EXPECT_EQ(r.exit_code, 2) << r.err;
@@ -309,8 +309,8 @@ Interrupted interrupt_cli(const ScratchDir& dir, const fs::path& scene, const fs
   if (pid == 0) {
     const int fd = ::open(err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
     dup2(fd, 2);
-    execl(VOLREN_CLI_PATH, VOLREN_CLI_PATH, "render", scene.c_str(), "-o", out.c_str(),
-          "--threads", "1", static_cast<char*>(nullptr));
+    execl(VOLREN_CLI_PATH, VOLREN_CLI_PATH, "render", scene.c_str(), "-o", out.c_str(), "--threads",
+          "1", static_cast<char*>(nullptr));
     _exit(127);
   }
   Interrupted r;

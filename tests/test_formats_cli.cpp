@@ -29,26 +29,8 @@ using volren::test::shell_quote;
 
 #if defined(VOLREN_CLI_PATH)
 
-struct CliRun {
-  int exit_code = -1;
-  std::string out;
-  std::string err;
-};
-
-CliRun volren_cli(const ScratchDir& dir, const std::string& args) {
-  const fs::path out = dir / "cli_stdout.txt";
-  const fs::path err = dir / "cli_stderr.txt";
-  const std::string cmd = shell_quote(VOLREN_CLI_PATH) + " " + args + " >" +
-                          shell_quote(out.string()) + " 2>" + shell_quote(err.string());
-  const int status = std::system(cmd.c_str());
-  CliRun r;
-  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  r.out = ScratchDir::read(out);
-  r.err = ScratchDir::read(err);
-  fs::remove(out);
-  fs::remove(err);
-  return r;
-}
+using volren::test::CliRun;
+using volren::test::run_cli;
 
 bool contains(const std::string& s, const std::string& part) {
   return s.find(part) != std::string::npos;
@@ -71,8 +53,7 @@ TEST(FormatsCli, PhantomAsHdf5HoldsBothChannelsAndTheAttribute) {
   if (!volren::have_hdf5()) GTEST_SKIP() << "HDF5 not in this build";
   ScratchDir dir;
   const fs::path h5 = dir / "zebrafish.h5";
-  const CliRun r =
-      volren_cli(dir, "phantom " + shell_quote(h5.string()) + " --size 16 10 8 --seed 3");
+  const CliRun r = run_cli(dir, "phantom " + shell_quote(h5.string()) + " --size 16 10 8 --seed 3");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_EQ(volren::test::file_names(dir.path()), (std::vector<std::string>{"zebrafish.h5"}));
   EXPECT_EQ(volren::list_hdf5_datasets(h5),
@@ -97,7 +78,7 @@ TEST(FormatsCli, PhantomAsHdf5HoldsBothChannelsAndTheAttribute) {
   }
 
   // `info` reports what was written; the ranges are computed here from the generator's data.
-  const CliRun info = volren_cli(dir, "info " + shell_quote(h5.string()));
+  const CliRun info = run_cli(dir, "info " + shell_quote(h5.string()));
   ASSERT_EQ(info.exit_code, 0) << info.err;
   EXPECT_TRUE(contains(info.out, "HDF5, 2 datasets")) << info.out;
   EXPECT_TRUE(contains(info.out,
@@ -110,7 +91,7 @@ TEST(FormatsCli, PhantomAsHdf5HoldsBothChannelsAndTheAttribute) {
               contains(info.out, range_of(want.expression)))
       << info.out;
   const CliRun one =
-      volren_cli(dir, "info " + shell_quote(h5.string()) + " --dataset /expression/3A10");
+      run_cli(dir, "info " + shell_quote(h5.string()) + " --dataset /expression/3A10");
   ASSERT_EQ(one.exit_code, 0) << one.err;
   EXPECT_TRUE(contains(one.out, "HDF5, 1 dataset\n")) << one.out;
   EXPECT_FALSE(contains(one.out, "average_brain")) << one.out;
@@ -118,8 +99,7 @@ TEST(FormatsCli, PhantomAsHdf5HoldsBothChannelsAndTheAttribute) {
 
 TEST(FormatsCli, PhantomRawModeStillWritesRawFiles) {
   ScratchDir dir;
-  const CliRun r =
-      volren_cli(dir, "phantom " + shell_quote((dir / "ph").string()) + " --size 8 6 4");
+  const CliRun r = run_cli(dir, "phantom " + shell_quote((dir / "ph").string()) + " --size 8 6 4");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_TRUE(fs::exists(dir / "ph_anatomy.raw"));
   EXPECT_TRUE(fs::exists(dir / "ph_expression.raw"));
@@ -133,7 +113,7 @@ TEST(FormatsCli, InfoForEachFormatAndItsErrors) {
   const Vec3 spacing{0.5f, 0.25f, 2.0f};
   if (volren::have_tiff()) {
     volren::write_tiff_stack(dir / "s.tif", u16, &spacing);
-    const CliRun r = volren_cli(dir, "info " + shell_quote((dir / "s.tif").string()));
+    const CliRun r = run_cli(dir, "info " + shell_quote((dir / "s.tif").string()));
     ASSERT_EQ(r.exit_code, 0) << r.err;
     // code(i, j, k) = i + 8j + 32k over 5 x 3 x 4: 0 .. 4 + 16 + 96.
     EXPECT_TRUE(contains(r.out,
@@ -143,7 +123,7 @@ TEST(FormatsCli, InfoForEachFormatAndItsErrors) {
   }
   if (volren::have_nrrd()) {
     volren::write_nrrd(dir / "v.nrrd", u16);
-    const CliRun r = volren_cli(dir, "info " + shell_quote((dir / "v.nrrd").string()));
+    const CliRun r = run_cli(dir, "info " + shell_quote((dir / "v.nrrd").string()));
     ASSERT_EQ(r.exit_code, 0) << r.err;
     EXPECT_TRUE(contains(r.out,
                          "NRRD\n  dims 5 x 3 x 4 (x, y, z), uint16, spacing 1 1 1 (x, y, z; "
@@ -152,18 +132,17 @@ TEST(FormatsCli, InfoForEachFormatAndItsErrors) {
   }
   if (volren::have_hdf5()) {
     volren::write_hdf5(dir / "v.h5", "/v", u16);
-    const CliRun r =
-        volren_cli(dir, "info " + shell_quote((dir / "v.h5").string()) + " --dataset /w");
+    const CliRun r = run_cli(dir, "info " + shell_quote((dir / "v.h5").string()) + " --dataset /w");
     EXPECT_EQ(r.exit_code, 2);
     EXPECT_TRUE(contains(r.err, "no dataset \"/w\"")) << r.err;
   }
   if (volren::have_nifti()) {
-    const CliRun missing = volren_cli(dir, "info " + shell_quote((dir / "none.nii").string()));
+    const CliRun missing = run_cli(dir, "info " + shell_quote((dir / "none.nii").string()));
     EXPECT_EQ(missing.exit_code, 2);
     EXPECT_TRUE(contains(missing.err, (dir / "none.nii").string() + ": no such file"))
         << missing.err;
   }
-  const CliRun unknown = volren_cli(dir, "info " + shell_quote((dir / "v.xyz").string()));
+  const CliRun unknown = run_cli(dir, "info " + shell_quote((dir / "v.xyz").string()));
   EXPECT_EQ(unknown.exit_code, 2);
   EXPECT_TRUE(contains(unknown.err, "unknown file type")) << unknown.err;
 }
@@ -198,7 +177,7 @@ TEST(FormatsCli, LutWritesTheHgTableByExtension) {
   for (const std::string& name : outs) {
     SCOPED_TRACE(name);
     const CliRun r =
-        volren_cli(dir, "lut " + shell_quote((dir / name).string()) + " --size 6 --g 0.5");
+        run_cli(dir, "lut " + shell_quote((dir / name).string()) + " --size 6 --g 0.5");
     ASSERT_EQ(r.exit_code, 0) << r.err;
     Volume table = Volume::constant(0.0f);
     if (name == "hg.raw") {
@@ -211,8 +190,8 @@ TEST(FormatsCli, LutWritesTheHgTableByExtension) {
     expect_hg_table(table, 6, 0.5);
   }
   // The physical convention is a different table.
-  const CliRun p = volren_cli(dir, "lut " + shell_quote((dir / "p.raw").string()) +
-                                       " --size 6 --g 0.5 --convention physical");
+  const CliRun p = run_cli(dir, "lut " + shell_quote((dir / "p.raw").string()) +
+                                    " --size 6 --g 0.5 --convention physical");
   ASSERT_EQ(p.exit_code, 0) << p.err;
   const Volume phys = volren::read_raw(dir / "p.raw", {6, 6, 6}, volren::SampleType::float32);
   const Volume want = volren::henyey_greenstein_physical(6, 0.5f);
@@ -225,7 +204,7 @@ TEST(FormatsCli, LutWritesTheHgTableByExtension) {
         "lut " + shell_quote((dir / "z.raw").string()) + " --size 1",
         "lut " + shell_quote((dir / "w.raw").string()) + " --convention other"}) {
     SCOPED_TRACE(bad);
-    const CliRun r = volren_cli(dir, bad);
+    const CliRun r = run_cli(dir, bad);
     EXPECT_EQ(r.exit_code, 2) << r.err;
     EXPECT_FALSE(r.err.empty());
   }

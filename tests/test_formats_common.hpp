@@ -13,16 +13,11 @@
 #include <string>
 #include <vector>
 
+#include "support/cli_run.hpp"
 #include "volren/error.hpp"
 #include "volren/volume.hpp"
 
 namespace volren::test {
-
-inline std::string shell_quote(const std::string& s) {
-  std::string q = "'";
-  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return q + "'";
-}
 
 /// True when `tool` is on PATH.
 inline bool have_tool(const std::string& tool) {

@@ -15,6 +15,7 @@
 #include <string>
 #include <vector>
 
+#include "support/cli_run.hpp"
 #include "support/scratch_dir.hpp"
 #include "volren/error.hpp"
 #include "volren/movie.hpp"
@@ -349,28 +350,9 @@ TEST(MovieWriterMp4, UnclosedOrEmptyMovieLeavesNothing) {
 
 #if defined(VOLREN_CLI_PATH)
 
-std::string quote(const std::string& s) {
-  std::string q = "'";
-  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return q + "'";
-}
-
-struct Result {
-  int exit_code = -1;
-  std::string err;
-};
-
-Result run_cli(const ScratchDir& dir, const std::string& args) {
-  const fs::path err = dir / "stderr.txt";
-  const std::string cmd =
-      quote(VOLREN_CLI_PATH) + " " + args + " >/dev/null 2>" + quote(err.string());
-  const int status = std::system(cmd.c_str());
-  Result r;
-  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  r.err = ScratchDir::read(err);
-  fs::remove(err);
-  return r;
-}
+using volren::test::CliRun;
+using volren::test::run_cli;
+using volren::test::shell_quote;
 
 bool contains(const std::string& s, const std::string& part) {
   return s.find(part) != std::string::npos;
@@ -393,8 +375,8 @@ std::string fade_scene(const std::string& output) {
 TEST(CliMovie, PngSequenceIsNormalizedOverTheSequence) {
   ScratchDir dir;
   const fs::path scene = dir.write("fade.json", fade_scene(R"({"normalize": "sequence"})"));
-  const Result r = run_cli(dir, "render " + quote(scene.string()) + " -o " +
-                                    quote((dir / "f_%02d.png").string()) + " --threads 2");
+  const CliRun r = run_cli(dir, "render " + shell_quote(scene.string()) + " -o " +
+                                    shell_quote((dir / "f_%02d.png").string()) + " --threads 2");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_FALSE(contains(r.err, "\r")) << "progress bar on a non-terminal: " << r.err;
   for (int k = 0; k < 5; ++k) {
@@ -405,9 +387,9 @@ TEST(CliMovie, PngSequenceIsNormalizedOverTheSequence) {
   EXPECT_FALSE(fs::exists(dir / "f_05.png"));
 
   // With too little memory for five frames the range comes from a first pass: same pictures.
-  const Result twice =
-      run_cli(dir, "render " + quote(scene.string()) + " -o " +
-                       quote((dir / "t_%02d.png").string()) + " --max-memory 200K --verbose");
+  const CliRun twice =
+      run_cli(dir, "render " + shell_quote(scene.string()) + " -o " +
+                       shell_quote((dir / "t_%02d.png").string()) + " --max-memory 200K --verbose");
   ASSERT_EQ(twice.exit_code, 0) << twice.err;
   EXPECT_TRUE(contains(twice.err, "rendered twice")) << twice.err;
   for (const char* k : {"00", "02", "04"}) {
@@ -418,8 +400,8 @@ TEST(CliMovie, PngSequenceIsNormalizedOverTheSequence) {
 
   // Per-image normalization makes every frame full brightness; --frames picks 1..2 only.
   const fs::path per_image = dir.write("img.json", fade_scene(R"({"normalize": "image"})"));
-  const Result s = run_cli(dir, "render " + quote(per_image.string()) + " -o " +
-                                    quote((dir / "g_%d.png").string()) + " --frames 1:3 -q");
+  const CliRun s = run_cli(dir, "render " + shell_quote(per_image.string()) + " -o " +
+                                    shell_quote((dir / "g_%d.png").string()) + " --frames 1:3 -q");
   ASSERT_EQ(s.exit_code, 0) << s.err;
   EXPECT_FALSE(contains(s.err, "note")) << s.err;  // --quiet; warnings still come
   EXPECT_FALSE(fs::exists(dir / "g_0.png"));
@@ -435,8 +417,8 @@ TEST(CliMovie, Mp4WithComplementAndPngFrames) {
       "fade.json",
       fade_scene(R"({"normalize": "sequence", "complement": true, "png_frames": [0, 3]})"));
   const fs::path out = dir / "fade.mp4";
-  const Result r =
-      run_cli(dir, "render " + quote(scene.string()) + " -o " + quote(out.string()) + " --verbose");
+  const CliRun r = run_cli(dir, "render " + shell_quote(scene.string()) + " -o " +
+                                    shell_quote(out.string()) + " --verbose");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_TRUE(contains(r.err, "encoder")) << r.err;
   const Decoded d = decode(out);
@@ -457,8 +439,8 @@ TEST(CliMovie, Mp4WithComplementAndPngFrames) {
   EXPECT_FALSE(fs::exists(dir / "fade_0001.png"));
 
   // A still of one frame of an animated scene.
-  const Result still = run_cli(dir, "render " + quote(scene.string()) + " -o " +
-                                        quote((dir / "still.png").string()) + " --frame 2");
+  const CliRun still = run_cli(dir, "render " + shell_quote(scene.string()) + " -o " +
+                                        shell_quote((dir / "still.png").string()) + " --frame 2");
   ASSERT_EQ(still.exit_code, 0) << still.err;
   EXPECT_TRUE(contains(still.err, "note")) << still.err;  // normalized by itself
   EXPECT_EQ(read_png(dir / "still.png").at(32, 24)[0], 0);
@@ -472,39 +454,40 @@ TEST(CliMovie, ErrorsAndVariants) {
     "passes": [{"emission": "v", "absorption": "v"}],
     "stereo": {"mode": "side_by_side", "x_offset": 0.5},
     "variants": {"small": {"image": {"width": 4}}}})");
-  const Result movie =
-      run_cli(dir, "render " + quote(still.string()) + " -o " + quote((dir / "m_%d.png").string()));
+  const CliRun movie = run_cli(dir, "render " + shell_quote(still.string()) + " -o " +
+                                        shell_quote((dir / "m_%d.png").string()));
   EXPECT_EQ(movie.exit_code, 2);
   EXPECT_TRUE(contains(movie.err, "animation")) << movie.err;
   EXPECT_FALSE(fs::exists(dir / "m_0.png"));
 
-  const Result frames = run_cli(dir, "render " + quote(still.string()) + " -o " +
-                                         quote((dir / "x.png").string()) + " --frames 0:2");
+  const CliRun frames = run_cli(dir, "render " + shell_quote(still.string()) + " -o " +
+                                         shell_quote((dir / "x.png").string()) + " --frames 0:2");
   EXPECT_EQ(frames.exit_code, 2);
   EXPECT_TRUE(contains(frames.err, "--frames")) << frames.err;
 
   // Side by side doubles the width; the variant patch sets the eye width to 4.
-  ASSERT_EQ(
-      run_cli(dir, "render " + quote(still.string()) + " -o " + quote((dir / "sbs.png").string()))
-          .exit_code,
-      0);
+  ASSERT_EQ(run_cli(dir, "render " + shell_quote(still.string()) + " -o " +
+                             shell_quote((dir / "sbs.png").string()))
+                .exit_code,
+            0);
   EXPECT_EQ(read_png(dir / "sbs.png").width, 16);
-  const Result small = run_cli(dir, "render " + quote(still.string()) + " -o " +
-                                        quote((dir / "small.png").string()) + " --variant small");
+  const CliRun small =
+      run_cli(dir, "render " + shell_quote(still.string()) + " -o " +
+                       shell_quote((dir / "small.png").string()) + " --variant small");
   ASSERT_EQ(small.exit_code, 0) << small.err;
   EXPECT_EQ(read_png(dir / "small.png").width, 8);
-  const Result nope = run_cli(dir, "render " + quote(still.string()) + " -o " +
-                                       quote((dir / "n.png").string()) + " --variant big");
+  const CliRun nope = run_cli(dir, "render " + shell_quote(still.string()) + " -o " +
+                                       shell_quote((dir / "n.png").string()) + " --variant big");
   EXPECT_EQ(nope.exit_code, 2);
   EXPECT_TRUE(contains(nope.err, "small")) << nope.err;
 
   const fs::path anim = dir.write("a.json", fade_scene("{}"));
-  const Result range = run_cli(dir, "render " + quote(anim.string()) + " -o " +
-                                        quote((dir / "r_%d.png").string()) + " --frames 3:9");
+  const CliRun range = run_cli(dir, "render " + shell_quote(anim.string()) + " -o " +
+                                        shell_quote((dir / "r_%d.png").string()) + " --frames 3:9");
   EXPECT_EQ(range.exit_code, 2);
   EXPECT_TRUE(contains(range.err, "--frames")) << range.err;
-  const Result pattern =
-      run_cli(dir, "render " + quote(anim.string()) + " -o " + quote((dir / "r_%d.jpg").string()));
+  const CliRun pattern = run_cli(dir, "render " + shell_quote(anim.string()) + " -o " +
+                                          shell_quote((dir / "r_%d.jpg").string()));
   EXPECT_EQ(pattern.exit_code, 2);
   EXPECT_EQ(listing(dir.path()),
             (std::vector<std::string>{"a.json", "sbs.png", "small.png", "still.json"}));
