@@ -50,8 +50,6 @@ Image flat(int w, int h, float r, float g, float b) {
   return img;
 }
 
-int level(float v) { return static_cast<int>(std::lround(std::clamp(v, 0.0f, 1.0f) * 255.0f)); }
-
 struct Rgb8 {
   int width = 0;
   int height = 0;
@@ -164,6 +162,9 @@ TEST(MovieWriterErrors, BadArgumentsAndPaths) {
 }
 
 #if defined(VOLREN_HAVE_LIBAV)
+
+/// The 8-bit code of a colour value (what an encoder is given).
+int level(float v) { return static_cast<int>(std::lround(std::clamp(v, 0.0f, 1.0f) * 255.0f)); }
 
 struct Decoded {
   int frames = 0;
