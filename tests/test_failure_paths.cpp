@@ -164,6 +164,12 @@ std::vector<Writer> writers() {
                [=](const fs::path& p) { volren::write_tiff_float(p, image); }});
   w.push_back({"nrrd", "out.nrrd", volren::have_nrrd(),
                [=](const fs::path& p) { volren::write_nrrd(p, volume); }});
+  w.push_back({"png_sequence", "out_0000.png", true, [=](const fs::path& p) {
+                 // One frame: the pattern's first file is the target.
+                 volren::MovieWriter movie(p.parent_path() / "out_%04d.png", 128, 128, 24.0);
+                 movie.add_frame(image);
+                 movie.close();
+               }});
   w.push_back({"mp4", "out.mp4", volren::MovieWriter::mp4_supported(), [=](const fs::path& p) {
                  volren::MovieWriter movie(p, 128, 128, 24.0);
                  for (std::uint32_t i = 0; i < 8; ++i)
@@ -214,6 +220,40 @@ TEST_P(WriterFailure, WithoutALimitTheSameWriteSucceeds) {
 INSTANTIATE_TEST_SUITE_P(AllWriters, WriterFailure,
                          ::testing::Range<std::size_t>(0, writers().size()),
                          [](const auto& info) { return std::string(writers()[info.param].name); });
+
+// PNG sequences are written on worker threads: a frame that fails (here frame
+// 5, the only one over the file size limit) is reported by name, from a later
+// add_frame() or from close(), and frames_written() counts the frames before it.
+TEST(WriterFailure, PngSequenceReportsTheFirstFailedFrame) {
+  ScratchDir dir;
+  const fs::path pattern = dir / "f_%04d.png";
+  const ChildResult r = run_limited([&] {
+    volren::MovieWriter movie(pattern, 128, 128, 24.0);
+    try {
+      for (std::uint32_t i = 0; i < 12; ++i) {
+        // Flat frames compress far below the limit; the noisy one cannot.
+        movie.add_frame(i == 5 ? noisy_image(128, 128) : volren::Image(128, 128));
+      }
+      movie.close();
+    } catch (const volren::Error& e) {
+      // The child reports the count through the message it prints.
+      throw volren::Error(e.category(), e.argument(),
+                          std::string(e.what()) + " [written " +
+                              std::to_string(movie.frames_written()) + "]");
+    }
+  });
+  EXPECT_TRUE(r.other.empty()) << r.other;
+  EXPECT_TRUE(r.threw_io);
+  EXPECT_EQ(r.argument, volren::MovieWriter::sequence_path(pattern, 5).string()) << r.message;
+  EXPECT_TRUE(contains(r.message, "[written 5]")) << r.message;
+  for (int k = 0; k < 5; ++k) {
+    EXPECT_TRUE(fs::exists(volren::MovieWriter::sequence_path(pattern, k))) << k;
+  }
+  EXPECT_FALSE(fs::exists(volren::MovieWriter::sequence_path(pattern, 5)));
+  for (const std::string& name : listing(dir.path())) {
+    EXPECT_EQ(name.find("tmp"), std::string::npos) << "left a temporary: " << name;
+  }
+}
 
 TEST(WriterErrors, MissingDirectoryAndDirectoryTargetNameTheFile) {
   ScratchDir dir;

@@ -22,7 +22,11 @@ struct MovieOptions {
 /// such as frame_%04d.png: numbered PNGs). The MP4 is written to a temporary
 /// name and renamed when close() succeeds; a writer destroyed without close()
 /// removes the temporary. Frames are RGB in [0, 1] (values are clamped); odd
-/// sizes are padded to even for yuv420p.
+/// sizes are padded to even for yuv420p. PNG frames are compressed and
+/// written on worker threads (up to 8), each file atomically: a failed frame
+/// is reported, naming its file, by a later add_frame() or by close(), and
+/// frames_written() waits for the frames in flight and counts those before
+/// the first failure.
 class MovieWriter {
  public:
   MovieWriter(const std::filesystem::path& path, int width, int height, double fps = 24.0);

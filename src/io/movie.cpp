@@ -18,11 +18,16 @@
 #include <algorithm>
 #include <cctype>
 #include <cmath>
+#include <condition_variable>
 #include <cstdint>
 #include <cstdio>
 #include <cstring>
+#include <deque>
+#include <exception>
+#include <mutex>
 #include <string>
 #include <system_error>
+#include <thread>
 #include <vector>
 
 #include "io/png_file.hpp"
@@ -39,7 +44,6 @@ extern "C" {
 #include <libswscale/swscale.h>
 }
 #include <cstdarg>
-#include <mutex>
 #endif
 
 #if defined(_WIN32)
@@ -149,6 +153,116 @@ std::string av_message(int code) {
 
 #endif
 
+/// Encodes and writes the PNGs of a frame sequence on worker threads, so
+/// that a movie of many frames is not held up by zlib (an 800x500 frame takes
+/// tens of milliseconds to compress). At most 2 * threads frames wait, so the
+/// memory it holds stays bounded. Each file is written atomically by
+/// io_detail::write_rgb_png. The first failure is kept and rethrown by the
+/// next push() or wait(); the frames before the failing one are complete.
+class PngQueue {
+ public:
+  explicit PngQueue(unsigned threads) {
+    for (unsigned i = 0; i < threads; ++i) workers_.emplace_back([this] { work(); });
+  }
+  ~PngQueue() {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      stop_ = true;
+    }
+    work_ready_.notify_all();
+    for (std::thread& t : workers_) t.join();  // the queued frames are written first
+  }
+  PngQueue(const PngQueue&) = delete;
+  PngQueue& operator=(const PngQueue&) = delete;
+
+  /// Queues frame `index` (RGB24 rows) for `path`; blocks while the queue is full.
+  void push(int index, fs::path path, int width, int height, std::vector<std::uint8_t> rgb) {
+    std::unique_lock<std::mutex> lock(mutex_);
+    space_.wait(lock, [this] { return error_ || queue_.size() < 2 * workers_.size(); });
+    if (error_) {
+      // Let the frames in flight finish, so the error is the first failed frame's.
+      idle_.wait(lock, [this] { return pending_ == 0; });
+      std::rethrow_exception(error_);
+    }
+    queue_.push_back({index, std::move(path), width, height, std::move(rgb)});
+    ++pending_;
+    lock.unlock();
+    work_ready_.notify_one();
+  }
+
+  /// Waits until every queued frame is written; rethrows the first failure.
+  void wait() {
+    std::unique_lock<std::mutex> lock(mutex_);
+    idle_.wait(lock, [this] { return pending_ == 0; });
+    if (error_) std::rethrow_exception(error_);
+  }
+
+  /// Waits like wait() and returns how many frames from the first one are
+  /// on disk: `pushed`, or the index of the first failed frame.
+  int written(int pushed) {
+    std::unique_lock<std::mutex> lock(mutex_);
+    idle_.wait(lock, [this] { return pending_ == 0; });
+    return error_ ? std::min(pushed, failed_index_) : pushed;
+  }
+
+ private:
+  struct Job {
+    int index;
+    fs::path path;
+    int width;
+    int height;
+    std::vector<std::uint8_t> rgb;
+  };
+
+  void work() {
+    for (;;) {
+      std::unique_lock<std::mutex> lock(mutex_);
+      work_ready_.wait(lock, [this] { return stop_ || !queue_.empty(); });
+      if (queue_.empty()) return;  // stop_ and nothing left
+      Job job = std::move(queue_.front());
+      queue_.pop_front();
+      const bool skip = static_cast<bool>(error_);  // after a failure, write no later frame
+      lock.unlock();
+      space_.notify_one();
+      std::exception_ptr failure;
+      if (!skip) {
+        try {
+          io_detail::write_rgb_png(job.path, job.width, job.height, 8, job.rgb.data());
+        } catch (...) {
+          failure = std::current_exception();
+        }
+      }
+      lock.lock();
+      if (failure && (!error_ || job.index < failed_index_)) {
+        error_ = failure;
+        failed_index_ = job.index;
+      }
+      --pending_;
+      const bool idle = pending_ == 0;
+      lock.unlock();
+      if (failure) space_.notify_all();
+      if (idle) idle_.notify_all();
+    }
+  }
+
+  std::mutex mutex_;
+  std::condition_variable work_ready_;  ///< a job was queued, or stop_
+  std::condition_variable space_;       ///< the queue has room, or a failure
+  std::condition_variable idle_;        ///< pending_ reached 0
+  std::deque<Job> queue_;
+  int pending_ = 0;  ///< queued or being written
+  std::exception_ptr error_;
+  int failed_index_ = 0;
+  bool stop_ = false;
+  std::vector<std::thread> workers_;  // last: started after the state above exists
+};
+
+/// Worker threads for a PNG sequence: the hardware threads, at most 8.
+unsigned png_threads() {
+  const unsigned n = std::thread::hardware_concurrency();
+  return std::clamp(n, 1u, 8u);
+}
+
 }  // namespace
 
 void write_display_png(const fs::path& path, const Image& image) {
@@ -170,6 +284,7 @@ struct MovieWriter::Impl {
   int padded_h = 0;
   std::string encoder_name;
   std::vector<std::uint8_t> rgb;
+  std::unique_ptr<PngQueue> pngs;  ///< PNG sequences: the frames being written
 
 #if defined(VOLREN_HAVE_LIBAV)
   fs::path temporary;
@@ -423,6 +538,7 @@ MovieWriter::MovieWriter(const fs::path& path, int width, int height, const Movi
     m.encoder_name = "png";
     m.padded_w = width;
     m.padded_h = height;
+    m.pngs = std::make_unique<PngQueue>(png_threads());
     return;
   }
   if (path.filename().string().find('%') != std::string::npos) {
@@ -450,7 +566,10 @@ void MovieWriter::add_frame(const Image& frame) {
                                std::to_string(m.width) + "x" + std::to_string(m.height));
   }
   if (m.sequence) {
-    write_display_png(sequence_path(m.path, m.options.first_number + m.frames), frame);
+    std::vector<std::uint8_t> pixels;
+    to_rgb24(frame, frame.width, frame.height, pixels);
+    m.pngs->push(m.frames, sequence_path(m.path, m.options.first_number + m.frames), frame.width,
+                 frame.height, std::move(pixels));
   } else {
     m.add_mp4(frame);
   }
@@ -469,11 +588,17 @@ void MovieWriter::close() {
       fail_io(m.path, "a movie needs at least one frame; nothing was written");
     }
     m.close_mp4();
+  } else {
+    m.closed = true;  // whether or not the queued frames are written
+    m.pngs->wait();
   }
   m.closed = true;
 }
 
-int MovieWriter::frames_written() const { return impl_->frames; }
+int MovieWriter::frames_written() const {
+  const Impl& m = *impl_;
+  return m.pngs ? m.pngs->written(m.frames) : m.frames;
+}
 std::string MovieWriter::encoder() const { return impl_->encoder_name; }
 int MovieWriter::encoded_width() const { return impl_->padded_w; }
 int MovieWriter::encoded_height() const { return impl_->padded_h; }
