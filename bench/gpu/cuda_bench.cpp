@@ -71,6 +71,7 @@ struct Options {
   int movie_frames = 240;
   bool quick = false;
   float floor = 0.0f;  ///< raise every anatomy voxel to at least this (issue 7's background floor)
+  bool big = false;    ///< only the 2048x2048x1024 uint16 memory check
 };
 
 [[noreturn]] void usage(const char* why) {
@@ -81,7 +82,8 @@ struct Options {
                "  --cpu-frames N  CPU backend baseline frames (default 3; 0 = skip)\n"
                "  --size X Y Z    phantom dims (default 800 500 500); image is 800*X/800 wide\n"
                "  --quick         200x125x125, 5 frames, 24-frame movie (a smoke test)\n"
-               "  --floor F       every anatomy voxel >= F (no exactly empty space left)\n",
+               "  --floor F       every anatomy voxel >= F (no exactly empty space left)\n"
+               "  --big           only: render a 2048x2048x1024 uint16 volume, report memory\n",
                why);
   std::exit(2);
 }
@@ -113,6 +115,8 @@ Options parse(int argc, char** argv) {
       o.dims.z = static_cast<std::size_t>(parse_int(argv[++i], 8, 16384));
     } else if (a == "--quick") {
       o.quick = true;
+    } else if (a == "--big") {
+      o.big = true;
     } else if (a == "--floor") {
       need(1);
       o.floor = std::strtof(argv[++i], nullptr);
@@ -227,6 +231,20 @@ struct ModeResult {
   }
 };
 
+/// Device memory the renderer holds after a frame: its volumes, its buffers
+/// (output, lights, task counters, occupancy grids, staging) and the total per
+/// voxel of `voxels` (the scene's main volume).
+void print_memory(const char* mode, const volren::MemoryReport& r, std::size_t voxels) {
+  std::size_t volume_bytes = 0;
+  for (const volren::ResidentVolume& v : r.volumes) volume_bytes += v.bytes;
+  std::printf(
+      "device memory %s: %zu volumes %.1f MB, buffers %.1f MB, total %.1f MB = %.3f bytes per "
+      "voxel of %s voxels; device free %.1f of %.1f GB\n",
+      mode, r.volumes.size(), volume_bytes / 1e6, r.buffer_bytes / 1e6, r.resident_bytes / 1e6,
+      static_cast<double>(r.resident_bytes) / static_cast<double>(voxels),
+      std::to_string(voxels).c_str(), r.device_free_bytes / 1e9, r.device_total_bytes / 1e9);
+}
+
 class Bench {
  public:
   explicit Bench(const Options& o) : o_(o), backend_(volren::detail::make_cuda_backend(0)) {
@@ -326,6 +344,64 @@ std::string dims_text(const Dims& d) {
   return std::to_string(d.x) + "x" + std::to_string(d.y) + "x" + std::to_string(d.z);
 }
 
+/// Issue 7's memory rule: the default mode must fit a 2048x2048x1024 uint16
+/// volume (8.6 GB) on an 80 GB card. Renders three frames of a soft ball of
+/// that size (E = A, on-the-fly gradient, the SPEC §13 settings otherwise) at
+/// 800x500 and reports the device memory the renderer holds.
+int run_big() {
+  const Dims n{2048, 2048, 1024};
+  auto t0 = Clock::now();
+  std::vector<std::uint16_t> data(n.count());
+  const unsigned threads = std::max(1u, std::thread::hardware_concurrency());
+  std::vector<std::thread> pool;
+  for (unsigned t = 0; t < threads; ++t) {
+    pool.emplace_back([&, t] {
+      for (std::size_t z = t; z < n.z; z += threads) {
+        for (std::size_t y = 0; y < n.y; ++y) {
+          std::uint16_t* row = data.data() + (z * n.y + y) * n.x;
+          for (std::size_t x = 0; x < n.x; ++x) {
+            const double u = (x + 0.5) / n.x - 0.5, v = (y + 0.5) / n.y - 0.5,
+                         w = (z + 0.5) / n.z - 0.5;
+            const double r = 2.0 * std::sqrt(u * u + v * v + w * w);  // 1 on the inscribed ball
+            row[x] = static_cast<std::uint16_t>(std::lround(65535.0 * std::max(0.0, 1.0 - r) * 0.05));
+          }
+        }
+      }
+    });
+  }
+  for (std::thread& t : pool) t.join();
+  const Volume ball = Volume::from_vector(n, std::move(data));
+  std::printf("uint16 volume %s (%.1f GB) made in %.2f s\n", dims_text(n).c_str(),
+              ball.bytes() / 1e9, ms_since(t0) / 1e3);
+  Pass p;
+  p.emission = ball;
+  p.absorption = ball;
+  p.reflection = Volume::constant(1.0f);
+  p.illumination = volren::henyey_greenstein(64, 0.8f);
+  p.lights = {{{0.0f, 15.0f, -15.0f}, {1.0f, 1.0f, 1.0f}}};
+  p.factors = {30.0f, 30.0f, 1.0f};
+  p.opacity_threshold = 0.95f;
+  auto backend = volren::detail::make_cuda_backend(0);
+  Image img(800, 500);
+  for (int f = 1; f <= 3; ++f) {
+    const auto f0 = Clock::now();
+    const std::vector<Pass> passes = {p};
+    const volren::detail::PreparedScene scene = volren::detail::prepare_scene(
+        passes, movie_camera(f, 240), 800, 500, backend->max_image_dimension(),
+        [](volren::Warning) {});
+    backend->render(scene, img);
+    const volren::detail::CudaFrameTimings g = volren::detail::cuda_frame_timings(*backend);
+    std::printf("frame %d: wall %.1f ms, kernel %.2f ms, upload %.1f ms\n", f, ms_since(f0),
+                g.render_ms, g.upload_ms);
+  }
+  print_memory("(2048x2048x1024 uint16)", backend->memory_report(), n.count());
+  if (!plausible(img)) {
+    std::fprintf(stderr, "the image is empty or not finite\n");
+    return 1;
+  }
+  return 0;
+}
+
 int run(const Options& o) {
   if (volren::detail::cuda_device_count() == 0) {
     std::fprintf(stderr, "volren_cuda_bench: no CUDA device; skipping\n");
@@ -339,6 +415,8 @@ int run(const Options& o) {
   std::printf("device: %s, %d SMs, %.1f GiB, compute capability %d.%d, driver %d, runtime %d\n",
               prop.name, prop.multiProcessorCount, prop.totalGlobalMem / 1073741824.0, prop.major,
               prop.minor, driver, runtime);
+
+  if (o.big) return run_big();
 
   auto t0 = Clock::now();
   volren::PhantomOptions po;
@@ -402,6 +480,7 @@ int run(const Options& o) {
     }
     if (i >= o.warmup) a.samples.push_back(s);
   }
+  print_memory("(a)", bench.backend().memory_report(), n.count());
 
   // (b), (c): the fade section with sub-box or whole-volume change records.
   auto fade_mode = [&](const char* name, bool sub_box, Image& last) {
@@ -443,6 +522,7 @@ int run(const Options& o) {
     FrameSample s = bench.render(masked, movie_camera(f, M), img);
     if (i >= o.warmup) d.samples.push_back(s);
   }
+  print_memory("(d)", bench.backend().memory_report(), n.count());
   const bool fade_identical = last_b.rgba == last_c.rgba;
   std::printf("fade: last sub-box frame and last full-upload frame identical: %s\n",
               fade_identical ? "yes" : "NO");
