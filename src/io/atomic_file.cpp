@@ -24,14 +24,39 @@ namespace volren::io_detail {
 
 namespace fs = std::filesystem;
 
-AtomicFile::AtomicFile(fs::path target) : target_(std::move(target)) {
-  if (target_.empty()) throw Error(ErrorCategory::io, "path", "output file name is empty");
+void check_output_target(const fs::path& target) {
+  if (target.empty()) throw Error(ErrorCategory::io, "path", "output file name is empty");
   std::error_code ec;
-  if (fs::is_directory(target_, ec)) {
-    throw Error(ErrorCategory::io, target_.string(), "is a directory, not a file");
+  if (fs::is_directory(target, ec)) {
+    throw Error(ErrorCategory::io, target.string(), "is a directory, not a file");
   }
-  temporary_ = target_;
-  temporary_ += ".tmp-" + std::to_string(static_cast<long long>(VOLREN_GETPID()));
+  const fs::path dir = target.parent_path();
+  if (!dir.empty() && !fs::is_directory(dir, ec)) {
+    throw Error(ErrorCategory::io, target.string(),
+                "cannot write: directory " + dir.string() + " does not exist");
+  }
+}
+
+fs::path temporary_path(const fs::path& target, bool keep_extension) {
+  const std::string tag = ".tmp-" + std::to_string(static_cast<long long>(VOLREN_GETPID()));
+  if (keep_extension) return target.parent_path() / (tag + "-" + target.filename().string());
+  fs::path temporary = target;
+  temporary += tag;
+  return temporary;
+}
+
+void rename_over(const fs::path& temporary, const fs::path& target) {
+  std::error_code ec;
+  fs::rename(temporary, target, ec);
+  if (ec) {
+    throw Error(ErrorCategory::io, target.string(),
+                "cannot rename " + temporary.string() + " over it (" + ec.message() + ")");
+  }
+}
+
+AtomicFile::AtomicFile(fs::path target) : target_(std::move(target)) {
+  check_output_target(target_);
+  temporary_ = temporary_path(target_);
   errno = 0;
   file_ = std::fopen(temporary_.string().c_str(), "wb");
   if (file_ == nullptr) fail("cannot create file", errno);
@@ -79,9 +104,7 @@ void AtomicFile::commit() {
   file_ = nullptr;
   errno = 0;
   if (std::fclose(f) != 0) fail("write failed", errno);
-  std::error_code ec;
-  fs::rename(temporary_, target_, ec);
-  if (ec) fail(("cannot rename " + temporary_.string() + " over it").c_str(), ec.value());
+  rename_over(temporary_, target_);  // on failure the destructor removes the temporary
   committed_ = true;
 }
 

@@ -1,7 +1,8 @@
 // Write-then-rename output files shared by the writers in src/io/.
 //
 // Data goes to `<dir>/<name>.tmp-<pid>`; commit() flushes, closes and renames it over the
-// target. Until commit() succeeds the target is untouched, and a destroyed uncommitted file
+// target. The target checks, the temporary's name and the rename are also used by the writers
+// that let a library write the file by name (TemporaryOutput, the MP4 writer). Until commit() succeeds the target is untouched, and a destroyed uncommitted file
 // removes its temporary, so a failed write never leaves a truncated or clobbered file.
 #pragma once
 
@@ -34,6 +35,20 @@ class AtomicFile {
   std::FILE* file_ = nullptr;
   bool committed_ = false;
 };
+
+/// Throws Error(io) naming `target` unless it can name an output file: not a directory, and in
+/// a directory that exists. An empty name throws Error(io) for the argument "path".
+void check_output_target(const std::filesystem::path& target);
+
+/// The name a writer uses for `target` until the data is complete: `<target>.tmp-<pid>`, or
+/// with `keep_extension` `<dir>/.tmp-<pid>-<name>` (for libraries that pick the format or the
+/// compression by the name's extension, e.g. ".nii.gz").
+std::filesystem::path temporary_path(const std::filesystem::path& target,
+                                     bool keep_extension = false);
+
+/// Renames `temporary` over `target`; throws Error(io) naming `target` on failure (the
+/// temporary is left for the caller to remove).
+void rename_over(const std::filesystem::path& temporary, const std::filesystem::path& target);
 
 /// Throws Error(io) naming `path` unless it names a regular file that can be read.
 void require_readable_file(const std::filesystem::path& path);

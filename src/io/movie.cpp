@@ -30,6 +30,7 @@
 #include <thread>
 #include <vector>
 
+#include "io/atomic_file.hpp"
 #include "io/png_file.hpp"
 #include "volren/error.hpp"
 #include "volren/image_ops.hpp"
@@ -44,14 +45,6 @@ extern "C" {
 #include <libswscale/swscale.h>
 }
 #include <cstdarg>
-#endif
-
-#if defined(_WIN32)
-#include <process.h>
-#define VOLREN_GETPID _getpid
-#else
-#include <unistd.h>
-#define VOLREN_GETPID getpid
 #endif
 
 namespace volren {
@@ -372,8 +365,7 @@ struct MovieWriter::Impl {
 
   void open_mp4() {
     quiet_libav();
-    temporary = path;
-    temporary += ".tmp-" + std::to_string(static_cast<long long>(VOLREN_GETPID()));
+    temporary = io_detail::temporary_path(path);
     const std::string tmp = temporary.string();
     t_last_av_error.clear();
     int rc = avformat_alloc_output_context2(&format, nullptr, "mp4", tmp.c_str());
@@ -482,9 +474,13 @@ struct MovieWriter::Impl {
     rc = avio_closep(&format->pb);
     file_open = false;
     if (rc < 0) fail_av("avio_close", rc);
-    std::error_code ec;
-    fs::rename(temporary, path, ec);
-    if (ec) fail_plain("cannot rename " + temporary.string() + " to the target: " + ec.message());
+    try {
+      io_detail::rename_over(temporary, path);
+    } catch (const Error&) {
+      release(true);
+      closed = true;
+      throw;
+    }
     temporary.clear();
     release(false);
   }
@@ -522,13 +518,7 @@ MovieWriter::MovieWriter(const fs::path& path, int width, int height, const Movi
   m.width = width;
   m.height = height;
   m.options = options;
-  if (path.empty()) fail_io(path, "output file name is empty");
-  std::error_code ec;
-  if (fs::is_directory(path, ec)) fail_io(path, "is a directory, not a file");
-  const fs::path dir = path.parent_path();
-  if (!dir.empty() && !fs::is_directory(dir, ec)) {
-    fail_io(path, "cannot write: directory " + dir.string() + " does not exist");
-  }
+  io_detail::check_output_target(path);
   if (is_sequence_pattern(path)) {
     if (lower_extension(path) != ".png") {
       fail_argument("path", "a numbered frame sequence must be PNG (e.g. frame_%04d.png), got " +

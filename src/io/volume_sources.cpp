@@ -10,16 +10,9 @@
 #include <system_error>
 #include <utility>
 
+#include "io/atomic_file.hpp"
 #include "io/json_fields.hpp"
 #include "volren/error.hpp"
-
-#if defined(_WIN32)
-#include <process.h>
-#define VOLREN_GETPID _getpid
-#else
-#include <unistd.h>
-#define VOLREN_GETPID getpid
-#endif
 
 namespace volren::io_detail {
 
@@ -29,19 +22,8 @@ using nlohmann::json;
 // ---- helpers shared by the readers and writers ---------------------------------------------
 
 TemporaryOutput::TemporaryOutput(fs::path target) : target_(std::move(target)) {
-  if (target_.empty()) throw Error(ErrorCategory::io, "path", "output file name is empty");
-  std::error_code ec;
-  if (fs::is_directory(target_, ec)) {
-    throw Error(ErrorCategory::io, target_.string(), "is a directory, not a file");
-  }
-  const fs::path dir = target_.parent_path();
-  if (!dir.empty() && !fs::is_directory(dir, ec)) {
-    throw Error(ErrorCategory::io, target_.string(),
-                "cannot write: directory " + dir.string() + " does not exist");
-  }
-  // A prefix, not a suffix: "v.nii.gz" must still end in ".nii.gz" for the library.
-  temporary_ = dir / (".tmp-" + std::to_string(static_cast<long long>(VOLREN_GETPID())) + "-" +
-                      target_.filename().string());
+  check_output_target(target_);
+  temporary_ = temporary_path(target_, true);
 }
 
 TemporaryOutput::~TemporaryOutput() {
@@ -52,12 +34,7 @@ TemporaryOutput::~TemporaryOutput() {
 }
 
 void TemporaryOutput::commit() {
-  std::error_code ec;
-  fs::rename(temporary_, target_, ec);
-  if (ec) {
-    throw Error(ErrorCategory::io, target_.string(),
-                "cannot rename " + temporary_.string() + " over it (" + ec.message() + ")");
-  }
+  rename_over(temporary_, target_);
   committed_ = true;
 }
 

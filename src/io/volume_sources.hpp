@@ -35,7 +35,7 @@ LoadedVolume load_file_volume(const nlohmann::json& j, const std::string& path,
 /// an uncommitted temporary is removed on destruction.
 class TemporaryOutput {
  public:
-  /// Throws Error(io) naming `target` when it is empty or a directory.
+  /// Throws Error(io) naming `target` when it cannot be an output file (check_output_target).
   explicit TemporaryOutput(std::filesystem::path target);
   ~TemporaryOutput();
   TemporaryOutput(const TemporaryOutput&) = delete;
