@@ -2,10 +2,10 @@
 // read_hdf5_attribute (include/volren/formats.hpp).
 //
 // Every dataset the file lists (at most four) is read; invariants on success as for the
-// other readers: consistent dims and size, finite positive spacing, every voxel readable. And
-// after every input no HDF5 file or object may be left open: a handle volren forgot to close
-// on some error path is a leak that LeakSanitizer cannot see (the library frees it at exit).
-#include <cmath>
+// other readers (fuzz::check_loaded_volume: consistent dims and size, finite positive spacing,
+// every voxel readable, stats()). And after every input no HDF5 file or object may be left
+// open: a handle volren forgot to close on some error path is a leak that LeakSanitizer cannot
+// see (the library frees it at exit).
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -21,32 +21,6 @@
 // ones (realloc(-136) from H5MM_realloc). glibc returns NULL for those and libhdf5 reports an
 // error; AddressSanitizer would abort instead. Let it return NULL too, as in production.
 extern "C" const char* __asan_default_options() { return "allocator_may_return_null=1"; }
-
-namespace {
-
-void check(const volren::LoadedVolume& loaded) {
-  const volren::Volume& v = loaded.volume;
-  const volren::Dims d = v.dims();
-  if (d.x < 1 || d.y < 1 || d.z < 1 ||
-      v.bytes() != d.count() * volren::bytes_per_sample(v.type())) {
-    volren::fuzz::invariant_failed("inconsistent dims or size");
-  }
-  const volren::Vec3 s = loaded.spacing;
-  if (!(std::isfinite(s.x) && std::isfinite(s.y) && std::isfinite(s.z) && s.x > 0 && s.y > 0 &&
-        s.z > 0)) {
-    volren::fuzz::invariant_failed("spacing not finite and > 0");
-  }
-  double sum = 0.0;
-  for (std::size_t k = 0; k < d.z; ++k) {
-    for (std::size_t j = 0; j < d.y; ++j) {
-      for (std::size_t i = 0; i < d.x; ++i) sum += v.at(i, j, k);
-    }
-  }
-  volatile double sink = sum;
-  (void)sink;
-}
-
-}  // namespace
 
 extern "C" int LLVMFuzzerInitialize(int*, char***) {
   volren::fuzz::initialize();
@@ -67,7 +41,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   if (names.size() > 4) names.resize(4);
   for (const std::string& name : names) {
     try {
-      check(volren::read_hdf5(path, name));
+      volren::fuzz::check_loaded_volume(volren::read_hdf5(path, name));
     } catch (const volren::Error&) {
     }
     try {

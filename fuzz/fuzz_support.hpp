@@ -7,6 +7,7 @@
 
 #include <unistd.h>
 
+#include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <cstdio>
@@ -17,6 +18,7 @@
 #include <string_view>
 #include <system_error>
 
+#include "volren/formats.hpp"
 #include "volren/limits.hpp"
 
 namespace volren::fuzz {
@@ -63,6 +65,33 @@ inline void initialize() {
 [[noreturn]] inline void invariant_failed(const char* what) {
   std::fprintf(stderr, "volren fuzz invariant failed: %s\n", what);
   std::abort();
+}
+
+/// The invariants of a volume a reader returned: dims >= 1 with voxel_count() and bytes()
+/// agreeing with them, spacing finite and > 0, and every voxel readable (the sum over at()
+/// touches all of them, so a reader that returned a short buffer shows up under
+/// AddressSanitizer; stats() scans them once more the way prepare_scene does).
+inline void check_loaded_volume(const LoadedVolume& loaded) {
+  const Volume& v = loaded.volume;
+  const Dims d = v.dims();
+  if (d.x < 1 || d.y < 1 || d.z < 1 || v.voxel_count() != d.count() ||
+      v.bytes() != d.count() * bytes_per_sample(v.type())) {
+    invariant_failed("inconsistent dims or size");
+  }
+  const Vec3 s = loaded.spacing;
+  if (!(std::isfinite(s.x) && std::isfinite(s.y) && std::isfinite(s.z) && s.x > 0 && s.y > 0 &&
+        s.z > 0)) {
+    invariant_failed("spacing not finite and > 0");
+  }
+  double sum = 0.0;
+  for (std::size_t k = 0; k < d.z; ++k) {
+    for (std::size_t j = 0; j < d.y; ++j) {
+      for (std::size_t i = 0; i < d.x; ++i) sum += v.at(i, j, k);
+    }
+  }
+  (void)v.stats();
+  volatile double sink = sum;  // keep the reads
+  (void)sink;
 }
 
 }  // namespace volren::fuzz
