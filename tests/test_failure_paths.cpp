@@ -237,9 +237,9 @@ TEST(WriterFailure, PngSequenceReportsTheFirstFailedFrame) {
       movie.close();
     } catch (const volren::Error& e) {
       // The child reports the count through the message it prints.
-      throw volren::Error(e.category(), e.argument(),
-                          std::string(e.what()) + " [written " +
-                              std::to_string(movie.frames_written()) + "]");
+      throw volren::Error(
+          e.category(), e.argument(),
+          std::string(e.what()) + " [written " + std::to_string(movie.frames_written()) + "]");
     }
   });
   EXPECT_TRUE(r.other.empty()) << r.other;

@@ -363,7 +363,8 @@ int run_big() {
             const double u = (x + 0.5) / n.x - 0.5, v = (y + 0.5) / n.y - 0.5,
                          w = (z + 0.5) / n.z - 0.5;
             const double r = 2.0 * std::sqrt(u * u + v * v + w * w);  // 1 on the inscribed ball
-            row[x] = static_cast<std::uint16_t>(std::lround(65535.0 * std::max(0.0, 1.0 - r) * 0.05));
+            row[x] =
+                static_cast<std::uint16_t>(std::lround(65535.0 * std::max(0.0, 1.0 - r) * 0.05));
           }
         }
       }
@@ -386,9 +387,9 @@ int run_big() {
   for (int f = 1; f <= 3; ++f) {
     const auto f0 = Clock::now();
     const std::vector<Pass> passes = {p};
-    const volren::detail::PreparedScene scene = volren::detail::prepare_scene(
-        passes, movie_camera(f, 240), 800, 500, backend->max_image_dimension(),
-        [](volren::Warning) {});
+    const volren::detail::PreparedScene scene =
+        volren::detail::prepare_scene(passes, movie_camera(f, 240), 800, 500,
+                                      backend->max_image_dimension(), [](volren::Warning) {});
     backend->render(scene, img);
     const volren::detail::CudaFrameTimings g = volren::detail::cuda_frame_timings(*backend);
     std::printf("frame %d: wall %.1f ms, kernel %.2f ms, upload %.1f ms\n", f, ms_since(f0),
@@ -517,8 +518,8 @@ int run(const Options& o) {
   for (int i = 0; i < o.warmup + o.frames; ++i) {
     const int f = fade_first + i % (fade_last - fade_first + 1);
     std::vector<Pass> masked = anatomy;
-    masked[0].masks.push_back(
-        {volren::Mask::threshold(region, 0.5f), volren::Factors{fade_factor(f), fade_factor(f), 1.0f}});
+    masked[0].masks.push_back({volren::Mask::threshold(region, 0.5f),
+                               volren::Factors{fade_factor(f), fade_factor(f), 1.0f}});
     FrameSample s = bench.render(masked, movie_camera(f, M), img);
     if (i >= o.warmup) d.samples.push_back(s);
   }
@@ -588,7 +589,8 @@ int run(const Options& o) {
               prop.name, dims_text(n).c_str(), bench.width(), bench.height());
   std::printf("%-28s %9s %9s %9s %9s %9s %9s %9s\n", "mode (median of frames)", "kernel", "upload",
               "readback", "GPU frame", "wall", "edit", "MB up");
-  for (const ModeResult* m : {static_cast<const ModeResult*>(&a), &b, &c, static_cast<const ModeResult*>(&d)}) {
+  for (const ModeResult* m :
+       {static_cast<const ModeResult*>(&a), &b, &c, static_cast<const ModeResult*>(&d)}) {
     std::printf("%-28s %9.2f %9.2f %9.2f %9.2f %9.2f %9.2f %9.1f\n", m->name.c_str(),
                 m->med_gpu(&volren::detail::CudaFrameTimings::render_ms),
                 m->med_gpu(&volren::detail::CudaFrameTimings::upload_ms),

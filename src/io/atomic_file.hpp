@@ -1,9 +1,10 @@
 // Write-then-rename output files shared by the writers in src/io/.
 //
 // Data goes to `<dir>/<name>.tmp-<pid>`; commit() flushes, closes and renames it over the
-// target. The target checks, the temporary's name and the rename are also used by the writers
-// that let a library write the file by name (TemporaryOutput, the MP4 writer). Until commit() succeeds the target is untouched, and a destroyed uncommitted file
-// removes its temporary, so a failed write never leaves a truncated or clobbered file.
+// target. Until commit() succeeds the target is untouched, and a destroyed uncommitted file
+// removes its temporary, so a failed write never leaves a truncated or clobbered file. The
+// target checks, the temporary's name and the rename below are also used by the writers that
+// let a library write the file by name (TemporaryOutput, the MP4 writer).
 #pragma once
 
 #include <cstddef>
