@@ -17,11 +17,13 @@
 #include <csignal>
 #include <cstdio>
 #include <filesystem>
+#include <future>
 #include <iostream>
 #include <limits>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "volren/animation.hpp"
@@ -286,17 +288,24 @@ fs::path png_frame_path(const fs::path& movie, int frame) {
   return movie.parent_path() / (movie.stem().string() + "_" + digits + ".png");
 }
 
-/// Writes frame `f` (already rendered) to the movie and, when asked, as a PNG of its own.
-void emit(const Job& job, volren::MovieWriter& writer, const volren::Image& rendered, int f,
-          const volren::ColorRange& range, const fs::path& out, bool is_mp4,
-          std::vector<fs::path>& pngs) {
-  const volren::Image finished = volren::finish_frame(rendered, job.scene.output, range);
+/// Writes frame `f`, already finished (finish_frame), to the movie and, when asked, as a PNG of
+/// its own.
+void write_finished(const Job& job, volren::MovieWriter& writer, const volren::Image& finished,
+                    int f, const fs::path& out, bool is_mp4, std::vector<fs::path>& pngs) {
   writer.add_frame(finished);
   const auto& wanted = job.scene.output.png_frames;
   if (is_mp4 && std::find(wanted.begin(), wanted.end(), f) != wanted.end()) {
     pngs.push_back(png_frame_path(out, f));
     volren::write_display_png(pngs.back(), finished);
   }
+}
+
+/// Writes frame `f` (as rendered) to the movie and, when asked, as a PNG of its own.
+void emit(const Job& job, volren::MovieWriter& writer, const volren::Image& rendered, int f,
+          const volren::ColorRange& range, const fs::path& out, bool is_mp4,
+          std::vector<fs::path>& pngs) {
+  write_finished(job, writer, volren::finish_frame(rendered, job.scene.output, range), f, out,
+                 is_mp4, pngs);
 }
 
 int render_movie(const Job& job, const fs::path& out, OutputKind kind) {
@@ -360,14 +369,35 @@ int render_movie(const Job& job, const fs::path& out, OutputKind kind) {
       }
       progress.step("rendering");
     }
-    volren::Image img(w, h);
-    for (int f = first; f < last; ++f) {
+    // Frames are finished (normalize, gamma, complement: several milliseconds each) a batch
+    // at a time on all cores, then written in order. A batch holds at most 256 MB of frames.
+    const std::size_t frame_bytes = static_cast<std::size_t>(w) * h * 4 * sizeof(float);
+    const std::size_t by_memory = std::max<std::size_t>(1, (std::size_t{256} << 20) / frame_bytes);
+    const std::size_t cores = std::clamp(std::thread::hardware_concurrency(), 1u, 16u);
+    const int batch = static_cast<int>(std::min(by_memory, cores));
+    std::vector<volren::Image> finished(static_cast<std::size_t>(batch));
+    for (int b = first; b < last; b += batch) {
       check_interrupted();
-      const float* src = rgb.data() + frame_floats * static_cast<std::size_t>(f - first);
-      for (std::size_t p = 0; p < frame_floats / 3; ++p) {
-        std::copy_n(src + 3 * p, 3, img.rgba.data() + 4 * p);
+      const int n = std::min(batch, last - b);
+      std::vector<std::future<void>> work;
+      for (int k = 0; k < n; ++k) {
+        // (src is computed here: clang before 16 cannot capture the structured binding `first`.)
+        const float* src = rgb.data() + frame_floats * static_cast<std::size_t>(b + k - first);
+        work.push_back(std::async(std::launch::async, [&, k, src] {
+          volren::Image img(w, h);
+          for (std::size_t p = 0; p < frame_floats / 3; ++p) {
+            std::copy_n(src + 3 * p, 3, img.rgba.data() + 4 * p);
+          }
+          finished[static_cast<std::size_t>(k)] =
+              volren::finish_frame(std::move(img), job.scene.output, range);
+        }));
       }
-      emit(job, writer, img, f, range, out, is_mp4, pngs);
+      for (std::future<void>& done : work) done.get();  // rethrows a frame's error
+      for (int k = 0; k < n; ++k) {
+        check_interrupted();
+        write_finished(job, writer, finished[static_cast<std::size_t>(k)], b + k, out, is_mp4,
+                       pngs);
+      }
     }
   } else {
     for (int f = first; f < last; ++f) {
