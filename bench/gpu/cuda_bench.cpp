@@ -344,6 +344,21 @@ std::string dims_text(const Dims& d) {
   return std::to_string(d.x) + "x" + std::to_string(d.y) + "x" + std::to_string(d.z);
 }
 
+/// One channel at the SPEC §13 settings: E = A = `v`, Rf = constant 1, the
+/// illumination table `hg`, one white light at (0, 15, -15), tau = 0.95.
+Pass spec13_pass(const Volume& v, const Volume& hg, volren::Vec3 element_size, volren::Vec3 color) {
+  Pass p;
+  p.emission = v;
+  p.absorption = v;
+  p.reflection = Volume::constant(1.0f);
+  p.illumination = hg;
+  p.lights = {{{0.0f, 15.0f, -15.0f}, {1.0f, 1.0f, 1.0f}}};
+  p.opacity_threshold = 0.95f;
+  p.element_size = element_size;
+  p.color = color;
+  return p;
+}
+
 /// Issue 7's memory rule: the default mode must fit a 2048x2048x1024 uint16
 /// volume (8.6 GB) on an 80 GB card. Renders three frames of a soft ball of
 /// that size (E = A, on-the-fly gradient, the SPEC §13 settings otherwise) at
@@ -374,14 +389,8 @@ int run_big() {
   const Volume ball = Volume::from_vector(n, std::move(data));
   std::printf("uint16 volume %s (%.1f GB) made in %.2f s\n", dims_text(n).c_str(),
               ball.bytes() / 1e9, ms_since(t0) / 1e3);
-  Pass p;
-  p.emission = ball;
-  p.absorption = ball;
-  p.reflection = Volume::constant(1.0f);
-  p.illumination = volren::henyey_greenstein(64, 0.8f);
-  p.lights = {{{0.0f, 15.0f, -15.0f}, {1.0f, 1.0f, 1.0f}}};
+  Pass p = spec13_pass(ball, volren::henyey_greenstein(64, 0.8f), {1.0f, 1.0f, 1.0f}, {1, 1, 1});
   p.factors = {30.0f, 30.0f, 1.0f};
-  p.opacity_threshold = 0.95f;
   auto backend = volren::detail::make_cuda_backend(0);
   Image img(800, 500);
   for (int f = 1; f <= 3; ++f) {
@@ -435,16 +444,7 @@ int run(const Options& o) {
   Volume brain = Volume::borrow<float>(n, data.data(), data.size());
   const volren::Volume hg = volren::henyey_greenstein(64, 0.8f);
   auto channel = [&](const Volume& v, volren::Vec3 color) {
-    Pass p;
-    p.emission = v;
-    p.absorption = v;
-    p.reflection = Volume::constant(1.0f);
-    p.illumination = hg;
-    p.lights = {{{0.0f, 15.0f, -15.0f}, {1.0f, 1.0f, 1.0f}}};
-    p.opacity_threshold = 0.95f;
-    p.element_size = phantom.element_size_um;
-    p.color = color;
-    return p;
+    return spec13_pass(v, hg, phantom.element_size_um, color);
   };
   const std::vector<Pass> anatomy = {channel(brain, {1, 1, 1})};
   const std::vector<Pass> both = {channel(brain, {1, 1, 1}),

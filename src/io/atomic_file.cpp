@@ -141,11 +141,7 @@ void write_text_file(const std::filesystem::path& path, std::string_view text) {
 }
 
 std::string read_text_file(const std::filesystem::path& path) {
-  std::error_code ec;
-  if (!std::filesystem::is_regular_file(path, ec)) {
-    throw Error(ErrorCategory::io, path.string(),
-                std::filesystem::exists(path, ec) ? "is not a regular file" : "no such file");
-  }
+  io_detail::require_readable_file(path);
   std::ifstream in(path, std::ios::binary);
   if (!in) throw Error(ErrorCategory::io, path.string(), "cannot open for reading");
   std::ostringstream text;
