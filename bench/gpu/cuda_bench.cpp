@@ -72,6 +72,7 @@ struct Options {
   bool quick = false;
   float floor = 0.0f;  ///< raise every anatomy voxel to at least this (issue 7's background floor)
   bool big = false;    ///< only the 2048x2048x1024 uint16 memory check
+  bool movie = true;   ///< time the whole two-channel movie
 };
 
 [[noreturn]] void usage(const char* why) {
@@ -83,7 +84,8 @@ struct Options {
                "  --size X Y Z    phantom dims (default 800 500 500); image is 800*X/800 wide\n"
                "  --quick         200x125x125, 5 frames, 24-frame movie (a smoke test)\n"
                "  --floor F       every anatomy voxel >= F (no exactly empty space left)\n"
-               "  --big           only: render a 2048x2048x1024 uint16 volume, report memory\n",
+               "  --big           only: render a 2048x2048x1024 uint16 volume, report memory\n"
+               "  --no-movie      skip the whole-movie timing (for quick variant runs)\n",
                why);
   std::exit(2);
 }
@@ -117,6 +119,8 @@ Options parse(int argc, char** argv) {
       o.quick = true;
     } else if (a == "--big") {
       o.big = true;
+    } else if (a == "--no-movie") {
+      o.movie = false;
     } else if (a == "--floor") {
       need(1);
       o.floor = std::strtof(argv[++i], nullptr);
@@ -530,30 +534,33 @@ int run(const Options& o) {
 
   // Whole movie: two channels, all frames rendered and read back, then the
   // SPEC §13 post-processing (normalize as a sequence, sqrt, complement).
-  std::memcpy(data.data(), orig.data(), brain.bytes());
-  brain.mark_changed();
-  bench.backend().release();  // the movie starts with nothing resident
-  std::vector<Image> frames(M);
-  double edit_total = 0.0;
-  const auto m0 = Clock::now();
-  for (int f = 1; f <= M; ++f) {
-    if (f >= fade_first && f <= fade_last) {
-      const auto e0 = Clock::now();
-      mask.apply(orig.data(), data.data(), fade_factor(f));
-      brain.mark_changed(box);
-      edit_total += ms_since(e0);
+  double edit_total = 0.0, movie_render_ms = 0.0, post_ms = 0.0, movie_ms = 0.0;
+  bool movie_ok = true;
+  if (o.movie) {
+    std::memcpy(data.data(), orig.data(), brain.bytes());
+    brain.mark_changed();
+    bench.backend().release();  // the movie starts with nothing resident
+    std::vector<Image> frames(M);
+    const auto m0 = Clock::now();
+    for (int f = 1; f <= M; ++f) {
+      if (f >= fade_first && f <= fade_last) {
+        const auto e0 = Clock::now();
+        mask.apply(orig.data(), data.data(), fade_factor(f));
+        brain.mark_changed(box);
+        edit_total += ms_since(e0);
+      }
+      (void)bench.render(both, movie_camera(f, M), frames[f - 1]);
     }
-    (void)bench.render(both, movie_camera(f, M), frames[f - 1]);
+    movie_render_ms = ms_since(m0);
+    const auto p0 = Clock::now();
+    std::vector<Image> movie = volren::normalize_sequence(std::move(frames));
+    for (Image& im : movie) im = volren::complement(volren::apply_gamma(std::move(im), 0.5));
+    post_ms = ms_since(p0);
+    movie_ms = ms_since(m0);
+    movie_ok = std::all_of(movie.begin(), movie.end(), [](const Image& im) {
+      return std::all_of(im.rgba.begin(), im.rgba.end(), [](float v) { return std::isfinite(v); });
+    });
   }
-  const double movie_render_ms = ms_since(m0);
-  const auto p0 = Clock::now();
-  std::vector<Image> movie = volren::normalize_sequence(std::move(frames));
-  for (Image& im : movie) im = volren::complement(volren::apply_gamma(std::move(im), 0.5));
-  const double post_ms = ms_since(p0);
-  const double movie_ms = ms_since(m0);
-  const bool movie_ok = std::all_of(movie.begin(), movie.end(), [](const Image& im) {
-    return std::all_of(im.rgba.begin(), im.rgba.end(), [](float v) { return std::isfinite(v); });
-  });
 
   // Raw upload bandwidth (the backend is idle; its volumes stay resident).
   const UploadResult up = time_raw_uploads(orig.data(), n);
@@ -608,11 +615,12 @@ int run(const Options& o) {
       "(%.1f GB/s), volren staged (c) %.1f ms\n",
       gb * 1e3, up.pageable_ms, gb / (up.pageable_ms * 1e-3), up.pinned_ms,
       gb / (up.pinned_ms * 1e-3), c.med_gpu(&volren::detail::CudaFrameTimings::upload_ms));
-  std::printf(
-      "movie %d frames x 2 channels: %.2f s total (render+readback %.2f s incl. fade edits "
-      "%.2f s, post-processing %.2f s), %.1f ms/frame; finite: %s\n",
-      M, movie_ms / 1e3, movie_render_ms / 1e3, edit_total / 1e3, post_ms / 1e3,
-      movie_render_ms / M, movie_ok ? "yes" : "NO");
+  if (o.movie)
+    std::printf(
+        "movie %d frames x 2 channels: %.2f s total (render+readback %.2f s incl. fade edits "
+        "%.2f s, post-processing %.2f s), %.1f ms/frame; finite: %s\n",
+        M, movie_ms / 1e3, movie_render_ms / 1e3, edit_total / 1e3, post_ms / 1e3,
+        movie_render_ms / M, movie_ok ? "yes" : "NO");
   if (!cpu_ms.empty()) {
     std::printf(
         "CPU backend (%d threads) same settings, (a) frames: median %.0f ms/frame over %zu "

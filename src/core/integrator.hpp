@@ -127,24 +127,41 @@ struct AllSamples {
   VOLREN_HD_INLINE int next(int k, const Ray&, float, float, int) const { return k; }
 };
 
-/// Integrates one pass along `ray` (SPEC §4, §6). Front to back, premultiplied,
-/// early termination once S_a > tau.
-template <class Sampler, class Iterator = AllSamples>
-VOLREN_HD_INLINE Rgba integrate_ray(const PassParams& P, const Sampler& S, const Ray& ray,
-                                    Iterator iter = Iterator{}) {
-  Rgba acc;
+/// The samples t_k = t0 + k*Delta, 0 <= k < count, of one ray (SPEC §4);
+/// count == 0 when the ray misses the box.
+struct RaySamples {
+  float t0 = 0.0f;
+  int count = 0;
+};
+
+VOLREN_HD_INLINE RaySamples ray_samples(const PassParams& P, const Ray& ray) {
+  RaySamples s;
   float t0, t1;
-  if (!clip_to_box(ray, P.box_half, t0, t1)) return acc;
-  const float dt = P.step;
+  if (!clip_to_box(ray, P.box_half, t0, t1)) return s;
   // Sample count: t_k = t0 + k*Delta <= t1.
-  const float last = floorf((t1 - t0) / dt);  // NaN fails the test below as well
-  const int count = last < static_cast<float>(kMaxSamplesPerRay - 1) ? static_cast<int>(last) + 1
-                                                                      : kMaxSamplesPerRay;
+  const float last = floorf((t1 - t0) / P.step);  // NaN fails the test below as well
+  s.t0 = t0;
+  s.count = last < static_cast<float>(kMaxSamplesPerRay - 1) ? static_cast<int>(last) + 1
+                                                             : kMaxSamplesPerRay;
+  return s;
+}
+
+/// Composites samples k_begin <= k < k_end of `ray` onto `acc` (SPEC §6):
+/// front to back, premultiplied, stopping once S_a > tau. With acc = {} and
+/// [0, count) this is the whole ray; a later segment started from the state
+/// the earlier ones left gives exactly what the whole ray would.
+template <class Sampler, class Iterator = AllSamples>
+VOLREN_HD_INLINE Rgba integrate_samples(const PassParams& P, const Sampler& S, const Ray& ray,
+                                        RaySamples span, int k_begin, int k_end, Rgba acc,
+                                        Iterator iter = Iterator{}) {
+  if (acc.a > P.tau) return acc;
+  const float t0 = span.t0;
+  const float dt = P.step;
   // q = (p + b) / (2b) (box_from_world) with the three divisions hoisted.
   const Vec3 inv_2b{0.5f / P.box_half.x, 0.5f / P.box_half.y, 0.5f / P.box_half.z};
-  for (int k = 0; k < count; ++k) {
-    k = iter.next(k, ray, t0, dt, count);
-    if (k >= count) break;
+  for (int k = k_begin; k < k_end; ++k) {
+    k = iter.next(k, ray, t0, dt, k_end);
+    if (k >= k_end) break;
     const Vec3 p = ray.origin + (t0 + static_cast<float>(k) * dt) * ray.dir;
     const Vec3 q = hadamard(p + P.box_half, inv_2b);
     float e, a;
@@ -168,6 +185,58 @@ VOLREN_HD_INLINE Rgba integrate_ray(const PassParams& P, const Sampler& S, const
     acc.b += w * s.z;
     acc.a += w;
     if (acc.a > P.tau) break;
+  }
+  return acc;
+}
+
+/// Integrates one pass along `ray` (SPEC §4, §6). Front to back, premultiplied,
+/// early termination once S_a > tau.
+template <class Sampler, class Iterator = AllSamples>
+VOLREN_HD_INLINE Rgba integrate_ray(const PassParams& P, const Sampler& S, const Ray& ray,
+                                    Iterator iter = Iterator{}) {
+  const RaySamples span = ray_samples(P, ray);
+  return integrate_samples(P, S, ray, span, 0, span.count, Rgba{}, iter);
+}
+
+/// Segment k_begin..k_end of `count` samples when a ray is cut into
+/// `segments` parts of (nearly) equal sample counts.
+VOLREN_HD_INLINE int segment_begin(int count, int segment, int segments) {
+  return static_cast<int>(static_cast<long long>(count) * segment / segments);
+}
+
+/// Composites a segment integrated on its own from S = 0 (`seg`) behind the
+/// earlier segments' result `acc`. Front-to-back compositing is associative:
+/// started from acc, the segment would give acc + (1 - acc.a) * seg, and its
+/// running opacity acc.a + (1 - acc.a) * seg_a(k) passes tau exactly where
+/// seg_a(k) passes (tau - acc.a) / (1 - acc.a) <= tau. seg_a only grows, and
+/// the segment stops itself once seg_a > tau, so its final seg.a tells whether
+/// the whole ray terminates inside it. Returns false then: that segment must
+/// be integrated again from acc (integrate_samples) to stop at the right
+/// sample, and later segments are not used.
+VOLREN_HD_INLINE bool composite_segment(Rgba& acc, const Rgba& seg, float tau) {
+  const float rest = 1.0f - acc.a;
+  if (seg.a > 0.0f && acc.a + rest * seg.a > tau) return false;
+  acc.r += rest * seg.r;
+  acc.g += rest * seg.g;
+  acc.b += rest * seg.b;
+  acc.a += rest * seg.a;
+  return true;
+}
+
+/// The whole ray from its `segments` parts, each integrated on its own from
+/// S = 0 (`part(s)` gives segment s): composited front to back, and the
+/// segment in which the ray's opacity passes tau integrated again from the
+/// state in front of it, so the ray stops at the same sample as
+/// integrate_ray(). Equal to integrate_ray() up to float rounding.
+template <class Sampler, class Part, class Iterator = AllSamples>
+VOLREN_HD_INLINE Rgba combine_segments(const PassParams& P, const Sampler& S, const Ray& ray,
+                                       int segments, const Part& part, Iterator iter = Iterator{}) {
+  Rgba acc;
+  for (int s = 0; s < segments; ++s) {
+    if (composite_segment(acc, part(s), P.tau)) continue;
+    const RaySamples span = ray_samples(P, ray);
+    return integrate_samples(P, S, ray, span, segment_begin(span.count, s, segments),
+                             segment_begin(span.count, s + 1, segments), acc, iter);
   }
   return acc;
 }

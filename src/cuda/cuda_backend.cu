@@ -67,31 +67,67 @@ static_assert(kTaskX * kTaskY == 32, "one task per warp");
 /// this the output buffer alone would not fit any current card.
 constexpr int kMaxImageDimension = 32768;
 
-/// One pass over tasks [task_begin, task_end) of the image (task t covers the
-/// 8x4 pixels at tile (t % tiles_x, t / tiles_x)). Pass 0 writes the output,
-/// later passes add to it (passes are rendered separately and summed,
-/// SPEC §14). `next_task` counts the tasks handed out; it starts at 0.
+/// Longest stretch of samples one task's rays take, when the pass's rays are
+/// long enough to be cut (see segments_for()).
+constexpr int kSegmentSamples = 256;
+/// At most this many segments per ray, and at most this much device memory
+/// for their partial results.
+constexpr int kMaxSegments = 16;
+constexpr std::size_t kSegmentBufferBytes = std::size_t{128} << 20;
+
+/// Where task t of a pass cut into `segments` parts per ray lies: segment
+/// t / tiles of the 8x4 tile t % tiles (all tiles' first segments first, so
+/// the tasks handed out last are the rays' far ends).
+struct TaskPlace {
+  unsigned int tile;
+  int segment;
+};
+
+__device__ __forceinline__ TaskPlace place_of(unsigned int task, unsigned int tiles, int segments) {
+  if (segments == 1) return {task, 0};
+  return {task % tiles, static_cast<int>(task / tiles)};
+}
+
+/// One pass over tasks [task_begin, task_end) of the image (see place_of;
+/// tile t covers the 8x4 pixels at (t % tiles_x, t / tiles_x)). With one
+/// segment per ray, pass 0 writes the output and later passes add to it
+/// (passes are rendered separately and summed, SPEC §14). With more, each
+/// task integrates its part of every ray from S = 0 into `segment_out`
+/// (segment s of pixel i at s * pixels + i) and combine_segments_kernel
+/// composites them. `next_task` counts the tasks handed out; it starts at 0.
 /// `Iterator` is core::SkipEmptySpace (exact empty-space skipping over the
 /// absorption volume's occupancy grid) or core::AllSamples.
 template <class Iterator>
 __global__ void __launch_bounds__(kBlockThreads, VOLREN_CUDA_MIN_BLOCKS)
     render_pass_kernel(core::PassParams params, TextureSampler sampler, core::CameraParams camera,
                        float4* out, bool accumulate, Iterator iterator, unsigned int* next_task,
-                       unsigned int task_begin, unsigned int task_end) {
+                       unsigned int task_begin, unsigned int task_end, int segments,
+                       float4* segment_out) {
   const unsigned int lane = threadIdx.x % 32u;
   const unsigned int tiles_x = (static_cast<unsigned int>(camera.width) + kTaskX - 1) / kTaskX;
+  const unsigned int tiles_y = (static_cast<unsigned int>(camera.height) + kTaskY - 1) / kTaskY;
+  const std::size_t pixels = static_cast<std::size_t>(camera.width) * camera.height;
   for (;;) {
     unsigned int task = 0;
     if (lane == 0) task = task_begin + atomicAdd(next_task, 1u);
     task = __shfl_sync(0xffffffffu, task, 0);
     if (task >= task_end) return;
-    const int px = static_cast<int>((task % tiles_x) * kTaskX + lane % kTaskX);
-    const int py = static_cast<int>((task / tiles_x) * kTaskY + lane / kTaskX);
+    const TaskPlace at = place_of(task, tiles_x * tiles_y, segments);
+    const int px = static_cast<int>((at.tile % tiles_x) * kTaskX + lane % kTaskX);
+    const int py = static_cast<int>((at.tile / tiles_x) * kTaskY + lane / kTaskX);
     if (px < camera.width && py < camera.height) {
       const core::Ray ray = core::camera_ray(camera, px, py);
-      const core::Rgba c = core::integrate_ray(params, sampler, ray, iterator);
+      const core::RaySamples span = core::ray_samples(params, ray);
+      const int k_begin = core::segment_begin(span.count, at.segment, segments);
+      const int k_end = core::segment_begin(span.count, at.segment + 1, segments);
+      const core::Rgba c = core::integrate_samples(params, sampler, ray, span, k_begin, k_end,
+                                                   core::Rgba{}, iterator);
       const std::size_t i = static_cast<std::size_t>(py) * camera.width + px;
       float4 o = make_float4(c.r, c.g, c.b, c.a);
+      if (segments > 1) {
+        segment_out[static_cast<std::size_t>(at.segment) * pixels + i] = o;
+        continue;
+      }
       if (accumulate) {
         const float4 prev = out[i];
         o = make_float4(prev.x + o.x, prev.y + o.y, prev.z + o.z, prev.w + o.w);
@@ -99,6 +135,57 @@ __global__ void __launch_bounds__(kBlockThreads, VOLREN_CUDA_MIN_BLOCKS)
       out[i] = o;
     }
   }
+}
+
+/// Composites each pixel's `segments` partial results front to back
+/// (core::combine_segments: where the ray's opacity passes tau inside a
+/// segment, that segment is integrated again from the state in front of it,
+/// so the ray stops at the same sample as when integrated in one piece).
+template <class Iterator>
+__global__ void __launch_bounds__(kBlockThreads)
+    combine_segments_kernel(core::PassParams params, TextureSampler sampler,
+                            core::CameraParams camera, float4* out, bool accumulate,
+                            Iterator iterator, int segments, const float4* segment_out) {
+  const std::size_t pixels = static_cast<std::size_t>(camera.width) * camera.height;
+  const std::size_t i = static_cast<std::size_t>(blockIdx.x) * blockDim.x + threadIdx.x;
+  if (i >= pixels) return;
+  const int px = static_cast<int>(i % static_cast<std::size_t>(camera.width));
+  const int py = static_cast<int>(i / static_cast<std::size_t>(camera.width));
+  const core::Rgba acc = core::combine_segments(
+      params, sampler, core::camera_ray(camera, px, py), segments,
+      [&](int s) {
+        const float4 v = segment_out[static_cast<std::size_t>(s) * pixels + i];
+        return core::Rgba{v.x, v.y, v.z, v.w};
+      },
+      iterator);
+  float4 o = make_float4(acc.r, acc.g, acc.b, acc.a);
+  if (accumulate) {
+    const float4 prev = out[i];
+    o = make_float4(prev.x + o.x, prev.y + o.y, prev.z + o.z, prev.w + o.w);
+  }
+  out[i] = o;
+}
+
+/// Parts each ray of a pass is cut into. The kernel's time is bounded below
+/// by its longest task, i.e. the longest ray's chain of dependent fetches
+/// (bench/RESULTS.md): rays that can be longer than kSegmentSamples samples
+/// are cut into parts that different warps integrate at once, as far as
+/// kMaxSegments and kSegmentBufferBytes allow. `forced` > 0 (from
+/// VOLREN_CUDA_SEGMENTS) overrides the choice up to kMaxSegments.
+int segments_for(const core::PassParams& p, std::size_t pixels, int forced) {
+  const std::size_t fit = std::max<std::size_t>(1, kSegmentBufferBytes / (pixels * sizeof(float4)));
+  int wanted = 1;
+  if (forced > 0) {
+    wanted = forced;
+  } else {
+    // Samples along the box diagonal bound every ray's count.
+    const float longest = 2.0f * length(p.box_half) / p.step + 1.0f;
+    const float parts = std::ceil(longest / static_cast<float>(kSegmentSamples));
+    wanted = parts >= static_cast<float>(kMaxSegments) ? kMaxSegments
+                                                       : std::max(1, static_cast<int>(parts));
+  }
+  return static_cast<int>(std::min<std::size_t>(
+      {static_cast<std::size_t>(wanted), static_cast<std::size_t>(kMaxSegments), fit}));
 }
 
 /// Makes `device` current for the scope and restores the previous device.
@@ -188,8 +275,15 @@ class CudaBackend final : public detail::BackendImpl {
                           static_cast<std::size_t>(prop.maxTexture3D[2])};
     // VOLREN_CUDA_EMPTY_SPACE=0 turns empty-space skipping off (same image;
     // for measuring what it gains).
-    if (const char* env = std::getenv("VOLREN_CUDA_EMPTY_SPACE"); env && std::strcmp(env, "0") == 0) {
+    if (const char* env = std::getenv("VOLREN_CUDA_EMPTY_SPACE");
+        env && std::strcmp(env, "0") == 0) {
       skip_empty_space_ = false;
+    }
+    // VOLREN_CUDA_SEGMENTS=N cuts every ray into N parts (1: rays in one
+    // piece; same image up to float rounding; for measuring and tests).
+    if (const char* env = std::getenv("VOLREN_CUDA_SEGMENTS")) {
+      const long n = std::strtol(env, nullptr, 10);
+      if (n > 0) forced_segments_ = static_cast<int>(std::min<long>(n, kMaxSegments));
     }
     try {
       VOLREN_CUDA_CHECK(cudaStreamCreateWithFlags(&stream_, cudaStreamNonBlocking));
@@ -231,13 +325,23 @@ class CudaBackend final : public detail::BackendImpl {
     }
     const unsigned int tiles_x = (static_cast<unsigned int>(scene.width) + kTaskX - 1) / kTaskX;
     const unsigned int tiles_y = (static_cast<unsigned int>(scene.height) + kTaskY - 1) / kTaskY;
-    const unsigned int tasks = tiles_x * tiles_y;
-    const unsigned int launches_per_pass = (tasks + tasks_per_launch_ - 1) / tasks_per_launch_;
-    const std::size_t counters = scene.passes.size() * launches_per_pass;
+    const unsigned int tiles = tiles_x * tiles_y;
+    std::vector<int> segments(scene.passes.size(), 1);
+    std::size_t counters = 0;
+    int most_segments = 1;
+    for (std::size_t i = 0; i < scene.passes.size(); ++i) {
+      segments[i] = segments_for(scene.passes[i].params, pixels, forced_segments_);
+      most_segments = std::max(most_segments, segments[i]);
+      const unsigned int tasks = tiles * static_cast<unsigned int>(segments[i]);
+      counters += (tasks + tasks_per_launch_ - 1) / tasks_per_launch_;
+    }
+    const std::size_t segment_values = most_segments > 1 ? most_segments * pixels : 0;
     cache_->ensure_resident(uses, output_.growth_bytes(pixels) + lights_.growth_bytes(light_count) +
-                                      task_counters_.growth_bytes(counters) + occupancy_bytes);
+                                      task_counters_.growth_bytes(counters) +
+                                      segment_out_.growth_bytes(segment_values) + occupancy_bytes);
     update_occupancy(scene);
     output_.reserve(pixels);
+    segment_out_.reserve(segment_values);
     lights_.reserve(std::max<std::size_t>(light_count, 1));
     host_lights_.clear();
     for (const detail::PreparedPass& p : scene.passes) {
@@ -256,8 +360,8 @@ class CudaBackend final : public detail::BackendImpl {
     }
     if (counters > 0) {
       task_counters_.reserve(counters);
-      VOLREN_CUDA_CHECK(cudaMemsetAsync(task_counters_.data(), 0, counters * sizeof(unsigned int),
-                                        stream_));
+      VOLREN_CUDA_CHECK(
+          cudaMemsetAsync(task_counters_.data(), 0, counters * sizeof(unsigned int), stream_));
     }
     std::size_t light_offset = 0;
     unsigned int* counter = task_counters_.data();
@@ -271,22 +375,40 @@ class CudaBackend final : public detail::BackendImpl {
       const Volume& absorption = *p.pass->absorption;
       const auto occ = occupancy_.find(absorption.id());
       const bool skip = skip_empty_space_ && !absorption.is_constant() && occ != occupancy_.end();
+      const core::SkipEmptySpace skipper{skip ? occ->second.grid() : core::OccupancyGrid{},
+                                         params.box_half};
+      const int parts = segments[i];
+      const unsigned int tasks = tiles * static_cast<unsigned int>(parts);
       for (unsigned int begin = 0; begin < tasks; begin += tasks_per_launch_, ++counter) {
         const unsigned int end = std::min(tasks, begin + tasks_per_launch_);
         // No more blocks than the tasks can keep busy (small images).
         const unsigned int wanted = (end - begin + kBlockThreads / 32 - 1) / (kBlockThreads / 32);
         if (skip) {
-          const core::SkipEmptySpace iterator{occ->second.grid(), params.box_half};
           const unsigned int blocks = std::min(wanted, static_cast<unsigned int>(grid_skip_));
           render_pass_kernel<<<blocks, kBlockThreads, 0, stream_>>>(
-              params, sampler, scene.camera, output_.data(), i > 0, iterator, counter, begin, end);
+              params, sampler, scene.camera, output_.data(), i > 0, skipper, counter, begin, end,
+              parts, segment_out_.data());
         } else {
           const unsigned int blocks = std::min(wanted, static_cast<unsigned int>(grid_all_));
           render_pass_kernel<<<blocks, kBlockThreads, 0, stream_>>>(
               params, sampler, scene.camera, output_.data(), i > 0, core::AllSamples{}, counter,
-              begin, end);
+              begin, end, parts, segment_out_.data());
         }
         VOLREN_CUDA_CHECK_LAUNCH("render_pass_kernel");
+      }
+      if (parts > 1) {
+        const unsigned int blocks =
+            static_cast<unsigned int>((pixels + kBlockThreads - 1) / kBlockThreads);
+        if (skip) {
+          combine_segments_kernel<<<blocks, kBlockThreads, 0, stream_>>>(
+              params, sampler, scene.camera, output_.data(), i > 0, skipper, parts,
+              segment_out_.data());
+        } else {
+          combine_segments_kernel<<<blocks, kBlockThreads, 0, stream_>>>(
+              params, sampler, scene.camera, output_.data(), i > 0, core::AllSamples{}, parts,
+              segment_out_.data());
+        }
+        VOLREN_CUDA_CHECK_LAUNCH("combine_segments_kernel");
       }
     }
     VOLREN_CUDA_CHECK(cudaEventRecord(events_[2], stream_));
@@ -309,7 +431,8 @@ class CudaBackend final : public detail::BackendImpl {
     DeviceScope scope(device_);
     MemoryReport r;
     cache_->fill_report(r);
-    std::size_t buffers = output_.bytes() + lights_.bytes() + task_counters_.bytes();
+    std::size_t buffers =
+        output_.bytes() + segment_out_.bytes() + lights_.bytes() + task_counters_.bytes();
     for (const auto& [id, occ] : occupancy_) buffers += occ.bytes();
     r.buffer_bytes += buffers;
     r.resident_bytes += buffers;
@@ -330,6 +453,7 @@ class CudaBackend final : public detail::BackendImpl {
     if (cache_) cache_->release();
     occupancy_.clear();
     output_.release();
+    segment_out_.release();
     lights_.release();
     task_counters_.release();
     host_lights_.clear();
@@ -439,9 +563,11 @@ class CudaBackend final : public detail::BackendImpl {
   cudaEvent_t events_[4] = {nullptr, nullptr, nullptr, nullptr};
   std::unique_ptr<DeviceCache> cache_;
   DeviceBuffer<float4> output_;
+  DeviceBuffer<float4> segment_out_;  ///< partial results of rays cut into segments
+  int forced_segments_ = 0;           ///< VOLREN_CUDA_SEGMENTS; 0: segments_for() decides
   DeviceBuffer<Light> lights_;
   DeviceBuffer<unsigned int> task_counters_;  ///< one per kernel launch of a frame
-  int grid_skip_ = 1;  ///< resident blocks of the two kernel instances
+  int grid_skip_ = 1;                         ///< resident blocks of the two kernel instances
   int grid_all_ = 1;
   unsigned int tasks_per_launch_ = 0xffffffffu / 2;
   std::vector<Light> host_lights_;
@@ -473,8 +599,7 @@ std::unique_ptr<BackendImpl> make_cuda_backend(int device) {
 }
 
 void cuda_fail_allocation_after(int successes) noexcept {
-  cuda::g_allocations_before_fault.store(successes < 0 ? -1 : successes,
-                                         std::memory_order_relaxed);
+  cuda::g_allocations_before_fault.store(successes < 0 ? -1 : successes, std::memory_order_relaxed);
 }
 
 CudaFrameTimings cuda_frame_timings(const BackendImpl& backend) {

@@ -173,6 +173,44 @@ TEST_F(CudaPhantom, SplitLaunchesGiveTheSameImage) {
   EXPECT_EQ(a.rgba, b.rgba);
 }
 
+// Long rays are cut into segments that different warps integrate
+// (VOLREN_CUDA_SEGMENTS forces the count; the default here is 5). Cut or
+// whole, the image is the same up to float rounding, also where rays stop
+// early (the dense variant: the segment in which a ray passes tau is
+// integrated again from the state in front of it), and it matches the CPU.
+TEST_F(CudaPhantom, SegmentedRaysMatchWholeRays) {
+  VOLREN_REQUIRE_CUDA();
+  for (float density : {1.0f, 40.0f}) {
+    SCOPED_TRACE("absorption factor " + std::to_string(density));
+    std::vector<Pass> passes = {channel(phantom_->anatomy, {1, 1, 1}),
+                                channel(phantom_->expression, {0.2f, 1.0f, 0.3f})};
+    for (Pass& p : passes) p.factors.absorption = density;
+    const Camera cam = camera(35.0);
+    Renderer cpu = cpu_renderer();
+    const Image reference = cpu.render(passes, cam, 203, 127);
+    ASSERT_GT(l2_norm(reference), 1e-3);
+    std::vector<Image> images;
+    for (const char* segments : {"1", "", "16", "3"}) {
+      if (*segments) ASSERT_EQ(setenv("VOLREN_CUDA_SEGMENTS", segments, 1), 0);
+      Renderer gpu = cuda_renderer();
+      unsetenv("VOLREN_CUDA_SEGMENTS");
+      images.push_back(gpu.render(passes, cam, 203, 127));
+      EXPECT_TRUE(all_finite(images.back()));
+      const double err = relative_l2(images.back(), reference);
+      std::printf("segments %s: relative L2 vs CPU %.3e, vs whole rays %.3e\n",
+                  *segments ? segments : "default", err, relative_l2(images.back(), images[0]));
+      EXPECT_LT(err, kTolerance);
+      EXPECT_LT(relative_l2(images.back(), images[0]), 1e-4);
+    }
+    if (density > 1.0f) {
+      const Image anatomy = cpu.render(passes[0], cam, 203, 127);
+      std::size_t stopped = 0;
+      for (std::size_t i = 3; i < anatomy.rgba.size(); i += 4) stopped += anatomy.rgba[i] > 0.95f;
+      EXPECT_GT(stopped, anatomy.rgba.size() / 40) << "the dense variant must stop many rays";
+    }
+  }
+}
+
 // Integer volumes are normalized-float textures: they render like the float
 // volume holding value/255. (Reading them as raw integers would be 255x off.)
 TEST(CudaSampleTypes, Uint8MatchesFloatOfSameValues) {
