@@ -68,12 +68,20 @@ static_assert(kTaskX * kTaskY == 32, "one task per warp");
 constexpr int kMaxImageDimension = 32768;
 
 /// Longest stretch of samples one task's rays take, when the pass's rays are
-/// long enough to be cut (see segments_for()).
-constexpr int kSegmentSamples = 256;
-/// At most this many segments per ray, and at most this much device memory
-/// for their partial results.
-constexpr int kMaxSegments = 16;
-constexpr std::size_t kSegmentBufferBytes = std::size_t{128} << 20;
+/// long enough to be cut (see segments_for()), and the most segments per ray
+/// chosen that way. (Compile-time overrides for measuring variants.)
+#ifndef VOLREN_CUDA_SEGMENT_SAMPLES
+#define VOLREN_CUDA_SEGMENT_SAMPLES 256
+#endif
+#ifndef VOLREN_CUDA_AUTO_SEGMENTS
+#define VOLREN_CUDA_AUTO_SEGMENTS 16
+#endif
+constexpr int kSegmentSamples = VOLREN_CUDA_SEGMENT_SAMPLES;
+constexpr int kAutoSegments = VOLREN_CUDA_AUTO_SEGMENTS;
+/// At most this many segments per ray (VOLREN_CUDA_SEGMENTS included), and
+/// at most this much device memory for their partial results.
+constexpr int kMaxSegments = 64;
+constexpr std::size_t kSegmentBufferBytes = std::size_t{256} << 20;
 
 /// Where task t of a pass cut into `segments` parts per ray lies: segment
 /// t / tiles of the 8x4 tile t % tiles (all tiles' first segments first, so
@@ -170,7 +178,7 @@ __global__ void __launch_bounds__(kBlockThreads)
 /// by its longest task, i.e. the longest ray's chain of dependent fetches
 /// (bench/RESULTS.md): rays that can be longer than kSegmentSamples samples
 /// are cut into parts that different warps integrate at once, as far as
-/// kMaxSegments and kSegmentBufferBytes allow. `forced` > 0 (from
+/// kAutoSegments and kSegmentBufferBytes allow. `forced` > 0 (from
 /// VOLREN_CUDA_SEGMENTS) overrides the choice up to kMaxSegments.
 int segments_for(const core::PassParams& p, std::size_t pixels, int forced) {
   const std::size_t fit = std::max<std::size_t>(1, kSegmentBufferBytes / (pixels * sizeof(float4)));
@@ -181,8 +189,8 @@ int segments_for(const core::PassParams& p, std::size_t pixels, int forced) {
     // Samples along the box diagonal bound every ray's count.
     const float longest = 2.0f * length(p.box_half) / p.step + 1.0f;
     const float parts = std::ceil(longest / static_cast<float>(kSegmentSamples));
-    wanted = parts >= static_cast<float>(kMaxSegments) ? kMaxSegments
-                                                       : std::max(1, static_cast<int>(parts));
+    wanted = parts >= static_cast<float>(kAutoSegments) ? kAutoSegments
+                                                        : std::max(1, static_cast<int>(parts));
   }
   return static_cast<int>(std::min<std::size_t>(
       {static_cast<std::size_t>(wanted), static_cast<std::size_t>(kMaxSegments), fit}));

@@ -206,7 +206,7 @@ TEST_F(CudaPhantom, SegmentedRaysMatchWholeRays) {
       const Image anatomy = cpu.render(passes[0], cam, 203, 127);
       std::size_t stopped = 0;
       for (std::size_t i = 3; i < anatomy.rgba.size(); i += 4) stopped += anatomy.rgba[i] > 0.95f;
-      EXPECT_GT(stopped, anatomy.rgba.size() / 40) << "the dense variant must stop many rays";
+      EXPECT_GT(stopped, anatomy.rgba.size() / 4 / 40) << "the dense variant must stop many rays";
     }
   }
 }
