@@ -178,10 +178,9 @@ Error interrupted_error(const volren::MovieWriter& writer, int total, const fs::
     if (written > 0) {
       rule += " (" + volren::MovieWriter::sequence_path(out, first_number).filename().string();
       if (written > 1) {
-        rule += " to " +
-                volren::MovieWriter::sequence_path(out, first_number + written - 1)
-                    .filename()
-                    .string();
+        rule +=
+            " to " +
+            volren::MovieWriter::sequence_path(out, first_number + written - 1).filename().string();
       }
       rule += ")";
     }
@@ -348,6 +347,7 @@ int render_movie(const Job& job, const fs::path& out, OutputKind kind) {
   Progress progress(sequence && !in_memory ? 2 * count : count,
                     job.chatty && ::isatty(STDERR_FILENO) == 1);
   volren::ColorRange range;
+  double rendered_at = -1.0;  // seconds into the run when every frame was rendered (in memory)
   if (!sequence) {
     for (int f = first; f < last; ++f) {
       check_interrupted();
@@ -369,6 +369,7 @@ int render_movie(const Job& job, const fs::path& out, OutputKind kind) {
       }
       progress.step("rendering");
     }
+    rendered_at = progress.seconds();
     // Frames are finished (normalize, gamma, complement: several milliseconds each) a batch
     // at a time on all cores, then written in order. A batch holds at most 256 MB of frames.
     const std::size_t frame_bytes = static_cast<std::size_t>(w) * h * 4 * sizeof(float);
@@ -422,8 +423,13 @@ int render_movie(const Job& job, const fs::path& out, OutputKind kind) {
               << anim.frames << ", " << w << "x" << h << ", " << s.passes.size()
               << (s.passes.size() == 1 ? " pass" : " passes") << (s.stereo ? ", stereo" : "")
               << "\n"
-              << "volren: render time " << seconds << " s (" << seconds / count << " s per frame)\n"
-              << "volren: encoder " << writer.encoder() << ", " << writer.encoded_width() << "x"
+              << "volren: render time " << seconds << " s (" << seconds / count
+              << " s per frame)\n";
+    if (rendered_at >= 0.0) {
+      std::cerr << "volren: rendering frames " << rendered_at << " s, finishing and writing "
+                << seconds - rendered_at << " s\n";
+    }
+    std::cerr << "volren: encoder " << writer.encoder() << ", " << writer.encoded_width() << "x"
               << writer.encoded_height() << " at " << movie.fps << " fps\n";
     if (sequence) {
       std::cerr << "volren: sequence range [" << range.min << ", " << range.max << "]"
