@@ -79,9 +79,11 @@ constexpr int kMaxImageDimension = 32768;
 constexpr int kSegmentSamples = VOLREN_CUDA_SEGMENT_SAMPLES;
 constexpr int kAutoSegments = VOLREN_CUDA_AUTO_SEGMENTS;
 /// At most this many segments per ray (VOLREN_CUDA_SEGMENTS included), and
-/// at most this much device memory for their partial results.
+/// at most this much device memory for their partial results, or 1/50 of the
+/// card's memory where that is less (so small cards keep room for volumes).
 constexpr int kMaxSegments = 64;
 constexpr std::size_t kSegmentBufferBytes = std::size_t{256} << 20;
+constexpr std::size_t kSegmentBufferShare = 50;
 
 /// Where task t of a pass cut into `segments` parts per ray lies: segment
 /// t / tiles of the 8x4 tile t % tiles (all tiles' first segments first, so
@@ -178,10 +180,11 @@ __global__ void __launch_bounds__(kBlockThreads)
 /// by its longest task, i.e. the longest ray's chain of dependent fetches
 /// (bench/RESULTS.md): rays that can be longer than kSegmentSamples samples
 /// are cut into parts that different warps integrate at once, as far as
-/// kAutoSegments and kSegmentBufferBytes allow. `forced` > 0 (from
+/// kAutoSegments and `buffer_bytes` allow. `forced` > 0 (from
 /// VOLREN_CUDA_SEGMENTS) overrides the choice up to kMaxSegments.
-int segments_for(const core::PassParams& p, std::size_t pixels, int forced) {
-  const std::size_t fit = std::max<std::size_t>(1, kSegmentBufferBytes / (pixels * sizeof(float4)));
+int segments_for(const core::PassParams& p, std::size_t pixels, std::size_t buffer_bytes,
+                 int forced) {
+  const std::size_t fit = std::max<std::size_t>(1, buffer_bytes / (pixels * sizeof(float4)));
   int wanted = 1;
   if (forced > 0) {
     wanted = forced;
@@ -247,6 +250,8 @@ class CudaBackend final : public detail::BackendImpl {
     cudaDeviceProp prop{};
     VOLREN_CUDA_CHECK(cudaGetDeviceProperties(&prop, device_));
     name_ = prop.name;
+    segment_buffer_bytes_ =
+        std::min(kSegmentBufferBytes, prop.totalGlobalMem / kSegmentBufferShare);
     // A kernel image for this device must exist (sm_80/sm_90 code, PTX).
     cudaFuncAttributes attr{};
     const cudaError_t err = cudaFuncGetAttributes(&attr, render_pass_kernel<core::AllSamples>);
@@ -338,7 +343,8 @@ class CudaBackend final : public detail::BackendImpl {
     std::size_t counters = 0;
     int most_segments = 1;
     for (std::size_t i = 0; i < scene.passes.size(); ++i) {
-      segments[i] = segments_for(scene.passes[i].params, pixels, forced_segments_);
+      segments[i] =
+          segments_for(scene.passes[i].params, pixels, segment_buffer_bytes_, forced_segments_);
       most_segments = std::max(most_segments, segments[i]);
       const unsigned int tasks = tiles * static_cast<unsigned int>(segments[i]);
       counters += (tasks + tasks_per_launch_ - 1) / tasks_per_launch_;
@@ -573,6 +579,7 @@ class CudaBackend final : public detail::BackendImpl {
   DeviceBuffer<float4> output_;
   DeviceBuffer<float4> segment_out_;  ///< partial results of rays cut into segments
   int forced_segments_ = 0;           ///< VOLREN_CUDA_SEGMENTS; 0: segments_for() decides
+  std::size_t segment_buffer_bytes_ = kSegmentBufferBytes;  ///< most for segment_out_
   DeviceBuffer<Light> lights_;
   DeviceBuffer<unsigned int> task_counters_;  ///< one per kernel launch of a frame
   int grid_skip_ = 1;                         ///< resident blocks of the two kernel instances
