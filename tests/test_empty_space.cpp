@@ -2,7 +2,6 @@
 #include <gtest/gtest.h>
 
 #include <cstring>
-#include <random>
 #include <vector>
 
 #include "core/empty_space.hpp"
@@ -10,6 +9,7 @@
 #include "core/occupancy.hpp"
 #include "core/sampler.hpp"
 #include "prepare.hpp"
+#include "support/blobs.hpp"
 #include "volren/illumination.hpp"
 
 namespace volren {
@@ -21,20 +21,7 @@ void serial_for(std::size_t n, const std::function<void(std::size_t)>& fn) {
 
 /// Sparse blobs in an otherwise exactly-zero volume.
 Volume sparse_volume(Dims d, std::uint32_t seed, int blobs) {
-  std::mt19937 rng(seed);
-  std::uniform_real_distribution<float> u(0.0f, 1.0f);
-  std::vector<float> v(d.count(), 0.0f);
-  for (int b = 0; b < blobs; ++b) {
-    const float cx = u(rng) * d.x, cy = u(rng) * d.y, cz = u(rng) * d.z, r = 1.5f + 3.0f * u(rng);
-    for (std::size_t k = 0; k < d.z; ++k)
-      for (std::size_t j = 0; j < d.y; ++j)
-        for (std::size_t i = 0; i < d.x; ++i) {
-          const float dx = i - cx, dy = j - cy, dz = k - cz;
-          const float q = 1.0f - (dx * dx + dy * dy + dz * dz) / (r * r);
-          if (q > 0.0f) v[i + d.x * (j + d.y * k)] += 4.0f * q;
-        }
-  }
-  return Volume::from_vector(d, std::move(v));
+  return test::blob_volume(d, seed, blobs, {1.5f, 3.0f, 4.0f, 0.0f});
 }
 
 TEST(EmptySpace, OccupancyCoversEveryNonZeroVoxelWithinTwoVoxels) {
@@ -47,9 +34,12 @@ TEST(EmptySpace, OccupancyCoversEveryNonZeroVoxelWithinTwoVoxels) {
       for (int cx = 0; cx < g.mx; ++cx) {
         if (g.occupied[cx + g.mx * (cy + g.my * cz)]) continue;
         // No non-zero voxel may lie within 2 voxels of an unoccupied cell.
-        for (long k = cz * long(core::kCellVoxels) - 2; k < (cz + 1) * long(core::kCellVoxels) + 2; ++k)
-          for (long j = cy * long(core::kCellVoxels) - 2; j < (cy + 1) * long(core::kCellVoxels) + 2; ++j)
-            for (long i = cx * long(core::kCellVoxels) - 2; i < (cx + 1) * long(core::kCellVoxels) + 2; ++i) {
+        for (long k = cz * long(core::kCellVoxels) - 2; k < (cz + 1) * long(core::kCellVoxels) + 2;
+             ++k)
+          for (long j = cy * long(core::kCellVoxels) - 2;
+               j < (cy + 1) * long(core::kCellVoxels) + 2; ++j)
+            for (long i = cx * long(core::kCellVoxels) - 2;
+                 i < (cx + 1) * long(core::kCellVoxels) + 2; ++i) {
               if (i < 0 || j < 0 || k < 0 || i >= long(d.x) || j >= long(d.y) || k >= long(d.z))
                 continue;
               ASSERT_EQ(data[i + d.x * (j + d.y * k)], 0.0f) << cx << "," << cy << "," << cz;
@@ -79,7 +69,8 @@ TEST(EmptySpace, SkippingGivesBitIdenticalImages) {
     p.lights = scene.passes[0].lights.data();
     core::SoftwareSampler s;
     auto view = [](const Volume& v) {
-      return core::VolumeView{v.data(), v.type(), int(v.dims().x), int(v.dims().y), int(v.dims().z)};
+      return core::VolumeView{v.data(), v.type(), int(v.dims().x), int(v.dims().y),
+                              int(v.dims().z)};
     };
     s.emission = {static_cast<const float*>(e.data()), int(e.dims().x), int(e.dims().y),
                   int(e.dims().z)};
@@ -99,7 +90,8 @@ TEST(EmptySpace, SkippingGivesBitIdenticalImages) {
         const core::Rgba plain = core::integrate_ray(p, s, ray);
         const core::Rgba fast = core::integrate_ray(p, s, ray, skip);
         ASSERT_EQ(std::memcmp(&plain, &fast, sizeof plain), 0)
-            << "pixel " << x << "," << y << " variant " << variant << ": " << plain.a << " vs " << fast.a;
+            << "pixel " << x << "," << y << " variant " << variant << ": " << plain.a << " vs "
+            << fast.a;
         energy += plain.a;
       }
     EXPECT_GT(energy, 1.0) << "the image must not be empty";

@@ -7,7 +7,6 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <random>
 #include <vector>
 
 #include "core/empty_space.hpp"
@@ -15,6 +14,7 @@
 #include "core/occupancy.hpp"
 #include "core/sampler.hpp"
 #include "prepare.hpp"
+#include "support/blobs.hpp"
 #include "volren/illumination.hpp"
 
 namespace volren {
@@ -101,29 +101,13 @@ TEST(Segments, TerminationMatchesTheClosedFormForAnyCut) {
   EXPECT_GE(redone, 5);
 }
 
-/// Blobs over a faint background (no empty space) or in zero (sparse).
-Volume blob_volume(Dims d, std::uint32_t seed, int blobs, float background) {
-  std::mt19937 rng(seed);
-  std::uniform_real_distribution<float> u(0.0f, 1.0f);
-  std::vector<float> v(d.count(), background);
-  for (int b = 0; b < blobs; ++b) {
-    const float cx = u(rng) * d.x, cy = u(rng) * d.y, cz = u(rng) * d.z, r = 3.0f + 6.0f * u(rng);
-    for (std::size_t k = 0; k < d.z; ++k)
-      for (std::size_t j = 0; j < d.y; ++j)
-        for (std::size_t i = 0; i < d.x; ++i) {
-          const float dx = i - cx, dy = j - cy, dz = k - cz;
-          const float q = 1.0f - (dx * dx + dy * dy + dz * dz) / (r * r);
-          if (q > 0.0f) v[i + d.x * (j + d.y * k)] += 2.0f * q;
-        }
-  }
-  return Volume::from_vector(d, std::move(v));
-}
-
 TEST(Segments, CutRaysGiveTheWholeRayImage) {
   const Volume hg = henyey_greenstein(16, 0.5f);
   for (int variant = 0; variant < 4; ++variant) {
     SCOPED_TRACE("variant " + std::to_string(variant));
-    const Volume e = blob_volume({61, 47, 39}, 20 + variant, 14, variant % 2 ? 0.0f : 0.02f);
+    // Blobs over a faint background (no empty space) or in zero (sparse).
+    const Volume e = test::blob_volume({61, 47, 39}, 20 + variant, 14,
+                                       {3.0f, 6.0f, 2.0f, variant % 2 ? 0.0f : 0.02f});
     Pass pass;
     pass.emission = e;
     pass.absorption = e;
