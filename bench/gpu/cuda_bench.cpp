@@ -615,12 +615,13 @@ int run(const Options& o) {
       "(%.1f GB/s), volren staged (c) %.1f ms\n",
       gb * 1e3, up.pageable_ms, gb / (up.pageable_ms * 1e-3), up.pinned_ms,
       gb / (up.pinned_ms * 1e-3), c.med_gpu(&volren::detail::CudaFrameTimings::upload_ms));
-  if (o.movie)
+  if (o.movie) {
     std::printf(
         "movie %d frames x 2 channels: %.2f s total (render+readback %.2f s incl. fade edits "
         "%.2f s, post-processing %.2f s), %.1f ms/frame; finite: %s\n",
         M, movie_ms / 1e3, movie_render_ms / 1e3, edit_total / 1e3, post_ms / 1e3,
         movie_render_ms / M, movie_ok ? "yes" : "NO");
+  }
   if (!cpu_ms.empty()) {
     std::printf(
         "CPU backend (%d threads) same settings, (a) frames: median %.0f ms/frame over %zu "
