@@ -220,7 +220,8 @@ class PngQueue {
       std::exception_ptr failure;
       if (!skip) {
         try {
-          io_detail::write_rgb_png(job.path, job.width, job.height, 8, job.rgb.data());
+          io_detail::write_rgb_png(job.path, job.width, job.height, 8, job.rgb.data(),
+                                   io_detail::PngEffort::fast);
         } catch (...) {
           failure = std::current_exception();
         }

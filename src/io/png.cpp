@@ -55,7 +55,8 @@ void on_png_write(png_structp png, png_bytep data, png_size_t length) {
 void on_png_flush(png_structp) {}
 
 // Returns false (with sink.message set) when libpng failed.
-bool encode(PngSink& sink, int width, int height, int bit_depth, png_bytep* rows) {
+bool encode(PngSink& sink, int width, int height, int bit_depth, png_bytep* rows,
+            io_detail::PngEffort effort) {
   png_structp png =
       png_create_write_struct(PNG_LIBPNG_VER_STRING, &sink, on_png_error, on_png_warning);
   if (png == nullptr) {
@@ -73,6 +74,10 @@ bool encode(PngSink& sink, int width, int height, int bit_depth, png_bytep* rows
     return false;
   }
   png_set_write_fn(png, &sink, on_png_write, on_png_flush);
+  if (effort == io_detail::PngEffort::fast) {
+    png_set_compression_level(png, 2);
+    png_set_filter(png, PNG_FILTER_TYPE_BASE, PNG_FILTER_SUB);
+  }
   png_set_IHDR(png, info, static_cast<png_uint_32>(width), static_cast<png_uint_32>(height),
                bit_depth, PNG_COLOR_TYPE_RGB, PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT,
                PNG_FILTER_TYPE_DEFAULT);
@@ -88,7 +93,7 @@ bool encode(PngSink& sink, int width, int height, int bit_depth, png_bytep* rows
 namespace io_detail {
 
 void write_rgb_png(const std::filesystem::path& path, int width, int height, int bit_depth,
-                   const unsigned char* pixels) {
+                   const unsigned char* pixels, PngEffort effort) {
   const std::size_t row_bytes = static_cast<std::size_t>(width) * 3 * (bit_depth / 8);
   std::vector<png_bytep> rows(static_cast<std::size_t>(height));
   for (int y = 0; y < height; ++y) {
@@ -98,7 +103,7 @@ void write_rgb_png(const std::filesystem::path& path, int width, int height, int
   std::vector<unsigned char> encoded;
   PngSink sink;
   sink.bytes = &encoded;
-  if (!encode(sink, width, height, bit_depth, rows.data())) {
+  if (!encode(sink, width, height, bit_depth, rows.data(), effort)) {
     if (sink.out_of_memory) {
       throw Error(ErrorCategory::out_of_host_memory, path.string(), sink.message);
     }

@@ -6,12 +6,17 @@
 
 namespace volren::io_detail {
 
+/// How hard the encoder compresses. `fast` (zlib level 2, the Sub filter on every row) encodes
+/// a case-study frame about 3x faster than `compact` (libpng's defaults: level 6, a filter
+/// chosen per row) for files about 25 % larger; movie PNG sequences use it.
+enum class PngEffort { compact, fast };
+
 /// Writes `height` rows of `width` RGB pixels, packed row after row with no padding, as a PNG
 /// of `bit_depth` 8 or 16 (16-bit samples big endian, as PNG stores them) to `path`, atomically
 /// (AtomicFile: a failed write leaves an existing file intact). No gamma chunk. Throws
 /// Error(io) naming `path` when libpng fails or the file cannot be written, and
 /// Error(out_of_host_memory) naming `path` when the encoded bytes do not fit in memory.
 void write_rgb_png(const std::filesystem::path& path, int width, int height, int bit_depth,
-                   const unsigned char* pixels);
+                   const unsigned char* pixels, PngEffort effort = PngEffort::compact);
 
 }  // namespace volren::io_detail
