@@ -7,8 +7,8 @@
 namespace volren::io_detail {
 
 /// How hard the encoder compresses. `fast` (zlib level 2, the Sub filter on every row) encodes
-/// a case-study frame about 3x faster than `compact` (libpng's defaults: level 6, a filter
-/// chosen per row) for files about 25 % larger; movie PNG sequences use it.
+/// a case-study frame 3.4-3.8x faster than `compact` (libpng's defaults: level 6, a filter
+/// chosen per row) for files about 25 % larger (docs/animation.md); movie PNG sequences use it.
 enum class PngEffort { compact, fast };
 
 /// Writes `height` rows of `width` RGB pixels, packed row after row with no padding, as a PNG
