@@ -35,6 +35,22 @@ VOLREN_HD_INLINE float acos_unit(float c) {
 #endif
 }
 
+/// Opacity alpha = 1 - exp(-x) of a sample with x = a*Delta (SPEC §5). On the
+/// host, |x| < 1/16 -- the common case: a*Delta is about 1e-3 in the paper
+/// scene -- uses the Taylor series to x^5 (truncation below x^6/720, i.e. a
+/// relative 1.3e-9 at most), which also avoids the cancellation in
+/// 1 - expf(-x) and the libm call; larger |x| calls expf. The GPU's expf is
+/// cheap.
+VOLREN_HD_INLINE float opacity_of(float x) {
+#if !defined(__CUDA_ARCH__)
+  if (x < 0.0625f && x > -0.0625f) {
+    // x - x^2/2 + x^3/6 - x^4/24 + x^5/120, Horner form.
+    return x * (1.0f + x * (-0.5f + x * (1.0f / 6.0f + x * (-1.0f / 24.0f + x * (1.0f / 120.0f)))));
+  }
+#endif
+  return 1.0f - expf(-x);
+}
+
 /// Angle between a and b in radians; 0 when either is (numerically) zero.
 VOLREN_HD_INLINE float angle_between(Vec3 a, Vec3 b) {
   const float denom = sqrtf(dot(a, a) * dot(b, b));  // |a||b| with one square root
@@ -177,7 +193,7 @@ VOLREN_HD_INLINE Rgba integrate_samples(const PassParams& P, const Sampler& S, c
       e *= P.mask.f_e;
       f_r *= P.mask.f_r;
     }
-    const float alpha = 1.0f - expf(-a * dt);
+    const float alpha = opacity_of(a * dt);
     const Vec3 s = shade_sample(P, S, p, q, ray.origin, e, f_r);
     const float w = (1.0f - acc.a) * alpha;
     acc.r += w * s.x;
