@@ -98,6 +98,18 @@ __device__ __forceinline__ TaskPlace place_of(unsigned int task, unsigned int ti
   return {task % tiles, static_cast<int>(task / tiles)};
 }
 
+/// Writes pixel i of a pass: pass 0 sets it, later passes add to it (passes
+/// are rendered separately and summed, SPEC §14).
+__device__ __forceinline__ void store_pixel(float4* out, std::size_t i, const core::Rgba& c,
+                                            bool accumulate) {
+  float4 o = make_float4(c.r, c.g, c.b, c.a);
+  if (accumulate) {
+    const float4 prev = out[i];
+    o = make_float4(prev.x + o.x, prev.y + o.y, prev.z + o.z, prev.w + o.w);
+  }
+  out[i] = o;
+}
+
 /// One pass over tasks [task_begin, task_end) of the image (see place_of;
 /// tile t covers the 8x4 pixels at (t % tiles_x, t / tiles_x)). With one
 /// segment per ray, pass 0 writes the output and later passes add to it
@@ -133,16 +145,12 @@ __global__ void __launch_bounds__(kBlockThreads, VOLREN_CUDA_MIN_BLOCKS)
       const core::Rgba c = core::integrate_samples(params, sampler, ray, span, k_begin, k_end,
                                                    core::Rgba{}, iterator);
       const std::size_t i = static_cast<std::size_t>(py) * camera.width + px;
-      float4 o = make_float4(c.r, c.g, c.b, c.a);
       if (segments > 1) {
-        segment_out[static_cast<std::size_t>(at.segment) * pixels + i] = o;
-        continue;
+        segment_out[static_cast<std::size_t>(at.segment) * pixels + i] =
+            make_float4(c.r, c.g, c.b, c.a);
+      } else {
+        store_pixel(out, i, c, accumulate);
       }
-      if (accumulate) {
-        const float4 prev = out[i];
-        o = make_float4(prev.x + o.x, prev.y + o.y, prev.z + o.z, prev.w + o.w);
-      }
-      out[i] = o;
     }
   }
 }
@@ -168,12 +176,7 @@ __global__ void __launch_bounds__(kBlockThreads)
         return core::Rgba{v.x, v.y, v.z, v.w};
       },
       iterator);
-  float4 o = make_float4(acc.r, acc.g, acc.b, acc.a);
-  if (accumulate) {
-    const float4 prev = out[i];
-    o = make_float4(prev.x + o.x, prev.y + o.y, prev.z + o.z, prev.w + o.w);
-  }
-  out[i] = o;
+  store_pixel(out, i, acc, accumulate);
 }
 
 /// Parts each ray of a pass is cut into. The kernel's time is bounded below
