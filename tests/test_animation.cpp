@@ -474,11 +474,13 @@ TEST(SceneAnimation, HalfSpaceMaskCutsTheImageAtTheCentre) {
     for (int x = 0; x < 16; ++x) {
       const float* p = a.pixel(x, y);
       const float* q = b.pixel(x, y);
-      EXPECT_EQ(q[3], p[3]) << x << "," << y;
+      // Equal up to float rounding: without the mask the constant cube is one
+      // uniform cell, composited in closed form; with it, sample by sample.
+      EXPECT_NEAR(q[3], p[3], 1e-5f) << x << "," << y;
       if (p[3] == 0.0f) continue;
       for (int c = 0; c < 3; ++c) {
         if (x < 8) {
-          EXPECT_EQ(q[c], p[c]) << x << "," << y;
+          EXPECT_NEAR(q[c], p[c], 1e-5f * p[c]) << x << "," << y;
         } else {
           EXPECT_EQ(q[c], 0.0f) << x << "," << y;
         }

@@ -7,6 +7,15 @@
 // non-zero. The iterator jumps over samples inside unoccupied cells; it visits
 // exactly the same t_k = t0 + k*Delta otherwise, so images are bit-identical to
 // the plain iteration.
+//
+// Uniform cells: where the absorption volume holds one non-zero value v over
+// a cell and the cells around it, and the pass's emission is that same
+// volume (or a constant), every sample in the cell has the same a, the same e
+// and a zero gradient (no reflected light): the iterator hands the
+// integrator the whole run of samples in the cell, which it composites in
+// closed form (core::composite_uniform_run) instead of sample by sample. This
+// is what keeps a background floor -- space that is not empty but constant --
+// from costing a full shading per sample (docs/conventions.md).
 #pragma once
 
 #include <cstdint>
@@ -18,27 +27,56 @@ namespace volren::core {
 
 constexpr int kCellVoxels = 4;
 
-/// Non-owning view of an occupancy grid: occupied[cx + mx*(cy + my*cz)] != 0
-/// when the cell may hold absorption.
+/// Cell codes of OccupancyGrid::occupied.
+constexpr std::uint8_t kEmptyCell = 0;     ///< no fetch in the cell can see a non-zero voxel
+constexpr std::uint8_t kOccupiedCell = 1;  ///< it may
+/// Every voxel of the cell and of the cells around it (one cell each way) has
+/// the same non-zero, finite value, OccupancyGrid::uniform[cell].
+constexpr std::uint8_t kUniformCell = 2;
+
+/// Non-owning view of an occupancy grid: occupied[cx + mx*(cy + my*cz)] is the
+/// cell's code (kEmptyCell, kOccupiedCell, kUniformCell).
 struct OccupancyGrid {
   const std::uint8_t* occupied = nullptr;
+  const float* uniform = nullptr;  ///< per cell: the value of a kUniformCell, normalized as sampled
   int mx = 0, my = 0, mz = 0;
-  Vec3 cells_per_q;  ///< cells per unit of normalized coordinate: n_A / kCellVoxels per axis
+  Vec3 cells_per_q;  ///< cells per unit of normalized coordinate: n_A / cell voxels per axis
 };
+
+/// Where a uniform cell's emission comes from, for SkipEmptySpace::emission.
+enum class UniformEmission : int {
+  off = 0,              ///< no uniform runs (the pass's samples may differ inside a uniform cell)
+  from_absorption = 1,  ///< E is the absorption volume: e = the cell's value
+  constant = 2,         ///< E is a constant volume: e = SkipEmptySpace::emission_constant
+};
+
+/// The index of the first sample t_k = t0 + k*dt with t_k >= t (k <= count).
+VOLREN_HD_INLINE int first_sample_at_or_after(float t, float t0, float dt, int count) {
+  const float kf = (t - t0) / dt;
+  return kf >= static_cast<float>(count) ? count : -floor_to_int(-kf);  // ceil
+}
 
 /// Sample iterator for integrate_ray() that skips unoccupied cells. It keeps
 /// per-ray state (the occupied cell the ray is in and where it leaves it), so
-/// integrate_ray() uses a copy per ray.
+/// integrate_ray() uses a copy per ray. When next() returns k inside a
+/// uniform cell (and `emission` allows runs), run_end > k: samples
+/// k <= j < run_end all lie in that cell and have absorption run_a and
+/// emission run_e (unscaled, as sampled) and no reflected light.
 struct SkipEmptySpace {
   OccupancyGrid grid;
   Vec3 box_half;  ///< b of the pass
+  UniformEmission emission = UniformEmission::off;
+  float emission_constant = 0.0f;  ///< E's value when emission == constant
   float occupied_until = -1.0f;  ///< samples with t < this lie in a known occupied cell
+  int run_end = -1;   ///< see above; <= k when next() returned no run
+  float run_a = 0.0f;
+  float run_e = 0.0f;
 
   VOLREN_HD_INLINE int next(int k, const Ray& ray, float t0, float dt, int count) {
     const Vec3 b = box_half;
     while (k < count) {
       const float t = t0 + static_cast<float>(k) * dt;
-      if (t < occupied_until) return k;
+      if (t < occupied_until) return k;  // (run_end is not reset: it is < k here)
       const Vec3 p = ray.origin + t * ray.dir;
       const Vec3 q = box_from_world(p, b);
       int c[3];
@@ -67,21 +105,35 @@ struct SkipEmptySpace {
         const float te = (world - ray.origin[axis]) / d;
         t_exit = te < t_exit ? te : t_exit;
       }
+      const int cell = c[0] + grid.mx * (c[1] + grid.my * c[2]);
 #if defined(__CUDA_ARCH__)
-      const bool occupied = __ldg(grid.occupied + (c[0] + grid.mx * (c[1] + grid.my * c[2]))) != 0;
+      const std::uint8_t code = __ldg(grid.occupied + cell);
 #else
-      const bool occupied = grid.occupied[c[0] + grid.mx * (c[1] + grid.my * c[2])] != 0;
+      const std::uint8_t code = grid.occupied[cell];
 #endif
-      if (occupied) {
-        // Samples before t_exit are in this cell (up to rounding, which the
-        // grid's dilation absorbs): no lookup needed for them.
-        occupied_until = t_exit;
+      // Samples before t_exit are in this cell (up to rounding, which the
+      // grid's dilation, and for uniform cells the ring of cells around it,
+      // absorbs).
+      const bool run = code == kUniformCell && emission != UniformEmission::off;
+      if (code != kEmptyCell && !run) {
+        occupied_until = t_exit;  // no lookup needed for the samples before t_exit
         return k;
       }
-      if (t_exit >= 3.402823466e+38f) return count;  // the rest of the ray stays in this cell
-      const float kf = (t_exit - t0) / dt;
-      const int k_next = kf >= static_cast<float>(count) ? count : -floor_to_int(-kf);  // ceil
-      k = k_next > k ? k_next : k + 1;
+      const int k_exit = t_exit >= 3.402823466e+38f ? count  // the rest of the ray stays here
+                                                    : first_sample_at_or_after(t_exit, t0, dt, count);
+      if (run) {
+#if defined(__CUDA_ARCH__)
+        run_a = __ldg(grid.uniform + cell);
+#else
+        run_a = grid.uniform[cell];
+#endif
+        run_e = emission == UniformEmission::from_absorption ? run_a : emission_constant;
+        run_end = k_exit > k ? k_exit : k + 1;
+        occupied_until = -1.0f;  // the run is consumed whole: look the next sample up
+        return k;
+      }
+      if (k_exit >= count) return count;
+      k = k_exit > k ? k_exit : k + 1;
     }
     return count;
   }

@@ -162,6 +162,32 @@ VOLREN_HD_INLINE RaySamples ray_samples(const PassParams& P, const Ray& ray) {
   return s;
 }
 
+/// Composites n >= 1 consecutive samples that all have the same opacity
+/// 1 - exp(-x), x = a*Delta > 0, and the same colour s onto `acc`, as n steps
+/// of SPEC §6 would, in closed form: after j samples
+/// S_a = 1 - (1 - S_a0) exp(-j x) and S_rgb = S_rgb0 + (1 - S_a0)(1 - exp(-j x)) s.
+/// Stops after the first j with S_a > tau; returns true then.
+VOLREN_HD_INLINE bool composite_uniform_run(float x, Vec3 s, float tau, int n, Rgba& acc) {
+  const float rest = 1.0f - acc.a;
+  int j = n;
+  bool stop = false;
+  // S_a(j) > tau  <=>  j > J = ln(rest / (1 - tau)) / x. (acc.a <= tau here,
+  // so J >= 0; tau >= 1 never stops.)
+  if (tau < 1.0f) {
+    const float J = logf(rest / (1.0f - tau)) / x;
+    if (J < static_cast<float>(n)) {
+      j = static_cast<int>(J) + 1;  // floor(J) + 1 <= n
+      stop = true;
+    }
+  }
+  const float w = -rest * expm1f(-static_cast<float>(j) * x);  // rest * (1 - exp(-j x))
+  acc.r += w * s.x;
+  acc.g += w * s.y;
+  acc.b += w * s.z;
+  acc.a += w;
+  return stop;
+}
+
 /// Composites samples k_begin <= k < k_end of `ray` onto `acc` (SPEC §6):
 /// front to back, premultiplied, stopping once S_a > tau. With acc = {} and
 /// [0, count) this is the whole ray; a later segment started from the state
@@ -178,6 +204,20 @@ VOLREN_HD_INLINE Rgba integrate_samples(const PassParams& P, const Sampler& S, c
   for (int k = k_begin; k < k_end; ++k) {
     k = iter.next(k, ray, t0, dt, k_end);
     if (k >= k_end) break;
+    if constexpr (requires { iter.run_end; }) {
+      if (iter.run_end > k) {
+        // Samples k .. run_end - 1 lie in a uniform cell (SkipEmptySpace):
+        // one a, one e, zero gradient, so no reflected light and no mask.
+        const int n = (iter.run_end < k_end ? iter.run_end : k_end) - k;
+        const float a = P.f_a * iter.run_a;
+        if (a != 0.0f) {  // (a > 0: the host allows runs only then)
+          const Vec3 s = (P.f_e * iter.run_e * dt) * P.color;
+          if (composite_uniform_run(a * dt, s, P.tau, n, acc)) break;
+        }
+        k += n - 1;
+        continue;
+      }
+    }
     const Vec3 p = ray.origin + (t0 + static_cast<float>(k) * dt) * ray.dir;
     const Vec3 q = hadamard(p + P.box_half, inv_2b);
     float e, a;

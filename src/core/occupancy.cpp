@@ -2,6 +2,7 @@
 #include "core/occupancy.hpp"
 
 #include <algorithm>
+#include <cmath>
 
 namespace volren::core {
 namespace {
@@ -21,6 +22,77 @@ void mark_raw_cells(const T* data, const Dims& n, int row_cells, int sz_index, s
       }
     }
   }
+}
+
+/// For z-slab `cz` of cells (K voxels a side, mx * my cells per slab): whether
+/// each cell's voxels all hold one finite value (constant[cell]), and that
+/// value as the sampler reads it (value[cell]).
+template <int K, class T>
+void constant_cells(const T* data, const Dims& n, int mx, int my, int cz, std::uint8_t* constant,
+                    float* value) {
+  const std::size_t z_begin = static_cast<std::size_t>(cz) * K;
+  const std::size_t z_end = std::min<std::size_t>(z_begin + K, n.z);
+  std::vector<T> first(static_cast<std::size_t>(mx) * my);
+  for (int cy = 0; cy < my; ++cy) {
+    for (int cx = 0; cx < mx; ++cx) {
+      first[cx + static_cast<std::size_t>(mx) * cy] =
+          data[static_cast<std::size_t>(cx) * K + n.x * (static_cast<std::size_t>(cy) * K + n.y * z_begin)];
+    }
+  }
+  std::fill(constant, constant + first.size(), std::uint8_t{1});
+  for (std::size_t z = z_begin; z < z_end; ++z) {
+    for (std::size_t y = 0; y < n.y; ++y) {
+      const T* row = data + n.x * (y + n.y * z);
+      const std::size_t row_cells = static_cast<std::size_t>(mx) * (y / K);
+      for (std::size_t x = 0; x < n.x; ++x) {
+        // != is true for NaN, so a cell holding one is never constant.
+        if (row[x] != first[row_cells + x / K]) constant[row_cells + x / K] = 0;
+      }
+    }
+  }
+  for (std::size_t c = 0; c < first.size(); ++c) {
+    value[c] = normalized_sample(first[c]);
+    if (!std::isfinite(value[c])) constant[c] = 0;
+  }
+}
+
+/// Marks kUniformCell where a cell and every cell around it (one cell each
+/// way, as far as the grid goes) are constant with one positive value. A
+/// fetch from inside the cell (trilinear, or central differences reaching at
+/// most cell voxels - 2 voxels away) then reads that value only.
+void mark_uniform_cells(OccupancyData& g, const std::vector<std::uint8_t>& constant,
+                        const std::vector<float>& value,
+                        const std::function<void(std::size_t, const std::function<void(std::size_t)>&)>& parallel_for) {
+  const int mx = g.mx, my = g.my, mz = g.mz;
+  auto at = [&](int x, int y, int z) {
+    return static_cast<std::size_t>(x) + mx * (static_cast<std::size_t>(y) + static_cast<std::size_t>(my) * z);
+  };
+  parallel_for(static_cast<std::size_t>(mz), [&](std::size_t cz_u) {
+    const int cz = static_cast<int>(cz_u);
+    for (int cy = 0; cy < my; ++cy) {
+      for (int cx = 0; cx < mx; ++cx) {
+        const std::size_t c = at(cx, cy, cz);
+        const float v = value[c];
+        if (!constant[c] || !(v > 0.0f)) continue;
+        bool uniform = true;
+        for (int z = std::max(cz - 1, 0); z <= std::min(cz + 1, mz - 1) && uniform; ++z) {
+          for (int y = std::max(cy - 1, 0); y <= std::min(cy + 1, my - 1) && uniform; ++y) {
+            for (int x = std::max(cx - 1, 0); x <= std::min(cx + 1, mx - 1); ++x) {
+              const std::size_t o = at(x, y, z);
+              if (!constant[o] || value[o] != v) {
+                uniform = false;
+                break;
+              }
+            }
+          }
+        }
+        if (uniform) {
+          g.occupied[c] = kUniformCell;
+          g.uniform[c] = v;
+        }
+      }
+    }
+  });
 }
 
 }  // namespace
@@ -88,7 +160,67 @@ OccupancyData build_occupancy(
       }
     }
   });
+
+  // Uniform cells: constant cells first, then the ring test.
+  const std::size_t cells = g.occupied.size();
+  const std::size_t slab = static_cast<std::size_t>(g.mx) * g.my;
+  std::vector<std::uint8_t> constant(cells, 0);
+  std::vector<float> value(cells, 0.0f);
+  parallel_for(static_cast<std::size_t>(g.mz), [&](std::size_t cz) {
+    const int icz = static_cast<int>(cz);
+    std::uint8_t* k = constant.data() + slab * cz;
+    float* v = value.data() + slab * cz;
+    switch (volume.type()) {
+      case SampleType::float32:
+        constant_cells<kCellVoxels>(static_cast<const float*>(volume.data()), n, g.mx, g.my, icz, k, v);
+        break;
+      case SampleType::uint16:
+        constant_cells<kCellVoxels>(static_cast<const std::uint16_t*>(volume.data()), n, g.mx, g.my, icz, k, v);
+        break;
+      case SampleType::uint8:
+        constant_cells<kCellVoxels>(static_cast<const std::uint8_t*>(volume.data()), n, g.mx, g.my, icz, k, v);
+        break;
+    }
+  });
+  g.uniform.assign(cells, 0.0f);
+  mark_uniform_cells(g, constant, value, parallel_for);
   return g;
+}
+
+UniformRuns uniform_runs_for(const Pass& pass, const PassParams& params, int cell_voxels) {
+  UniformRuns runs;
+  if (params.mask.program_length > 0 || !(params.f_a > 0.0f)) return runs;
+  const Volume& e = *pass.emission;
+  const Volume& a = *pass.absorption;
+  if (params.illuminate) {
+    if (params.precomputed_gradient) return runs;
+    if (!e.is_constant()) {
+      // Central differences at q +- grad_dq reach grad_dq * n voxels away,
+      // plus one voxel of the trilinear footprint and one of rounding.
+      const Dims n = e.dims();
+      const float reach[3] = {params.grad_dq.x * static_cast<float>(n.x),
+                              params.grad_dq.y * static_cast<float>(n.y),
+                              params.grad_dq.z * static_cast<float>(n.z)};
+      for (const float r : reach) {
+        if (!(r + 2.0f <= static_cast<float>(cell_voxels))) return runs;
+      }
+    }
+  }
+  if (e.same_as(a)) {
+    runs.emission = UniformEmission::from_absorption;
+  } else if (e.is_constant()) {
+    runs.emission = UniformEmission::constant;
+    switch (e.type()) {
+      case SampleType::float32: runs.emission_constant = static_cast<const float*>(e.data())[0]; break;
+      case SampleType::uint16:
+        runs.emission_constant = normalized_sample(static_cast<const std::uint16_t*>(e.data())[0]);
+        break;
+      case SampleType::uint8:
+        runs.emission_constant = normalized_sample(static_cast<const std::uint8_t*>(e.data())[0]);
+        break;
+    }
+  }
+  return runs;
 }
 
 }  // namespace volren::core

@@ -6,25 +6,44 @@
 #include <vector>
 
 #include "core/empty_space.hpp"
+#include "core/kernel_params.hpp"
+#include "volren/pass.hpp"
 #include "volren/volume.hpp"
 
 namespace volren::core {
 
 /// An owned occupancy grid for one (volume id, version).
 struct OccupancyData {
-  std::vector<std::uint8_t> occupied;
+  std::vector<std::uint8_t> occupied;  ///< cell codes (kEmptyCell, ...)
+  std::vector<float> uniform;          ///< per cell: the value of a kUniformCell, else 0
   int mx = 0, my = 0, mz = 0;
   Vec3 cells_per_q;
   std::uint64_t volume_id = 0;
   std::uint64_t volume_version = 0;
 
-  OccupancyGrid view() const { return {occupied.data(), mx, my, mz, cells_per_q}; }
+  OccupancyGrid view() const {
+    return {occupied.data(), uniform.data(), mx, my, mz, cells_per_q};
+  }
 };
 
-/// Builds the grid of `volume` (absorption). `parallel_for(n, fn)` runs fn(i)
-/// for i in [0, n) (possibly in parallel); the result does not depend on how.
+/// Builds the grid of `volume` (absorption), uniform cells included.
+/// `parallel_for(n, fn)` runs fn(i) for i in [0, n) (possibly in parallel);
+/// the result does not depend on how.
 OccupancyData build_occupancy(
     const Volume& volume,
     const std::function<void(std::size_t, const std::function<void(std::size_t)>&)>& parallel_for);
+
+/// Whether, and with which emission, `pass` may composite the uniform cells
+/// of its absorption grid (cells of `cell_voxels` voxels a side) in closed
+/// form; `params` are the pass's prepared parameters. Runs need every sample
+/// in a uniform cell to be alike: no mask (its leaves vary), a positive
+/// absorption factor, emission that is the absorption volume or a constant,
+/// and -- when lights shine -- a gradient taken from E whose central
+/// differences reach no further than the ring of cells around the cell.
+struct UniformRuns {
+  UniformEmission emission = UniformEmission::off;
+  float emission_constant = 0.0f;
+};
+UniformRuns uniform_runs_for(const Pass& pass, const PassParams& params, int cell_voxels);
 
 }  // namespace volren::core

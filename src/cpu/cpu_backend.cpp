@@ -108,7 +108,9 @@ class CpuBackend final : public BackendImpl {
       core::PassParams params = pp.params;
       params.lights = pp.lights.data();
       const core::OccupancyData& occupancy = occupancy_for(*pp.pass->absorption, used);
-      const core::SkipEmptySpace iterator{occupancy.view(), params.box_half};
+      const core::UniformRuns runs = core::uniform_runs_for(*pp.pass, params, core::kCellVoxels);
+      const core::SkipEmptySpace iterator{occupancy.view(), params.box_half, runs.emission,
+                                          runs.emission_constant};
       switch (pp.pass->emission->type()) {
         case SampleType::float32:
           render_pass(scene, params, make_sampler<float>(*pp.pass), iterator, out);

@@ -19,6 +19,7 @@
 
 #include "backend.hpp"
 #include "core/integrator.hpp"
+#include "core/occupancy.hpp"
 #include "core/ray.hpp"
 #include "cuda/cuda_backend.hpp"
 #include "cuda/cuda_check.hpp"
@@ -295,6 +296,12 @@ class CudaBackend final : public detail::BackendImpl {
         env && std::strcmp(env, "0") == 0) {
       skip_empty_space_ = false;
     }
+    // VOLREN_CUDA_UNIFORM_RUNS=0 composites uniform cells sample by sample
+    // (same image up to float rounding; for measuring what the closed form gains).
+    if (const char* env = std::getenv("VOLREN_CUDA_UNIFORM_RUNS");
+        env && std::strcmp(env, "0") == 0) {
+      uniform_runs_ = false;
+    }
     // VOLREN_CUDA_SEGMENTS=N cuts every ray into N parts (1: rays in one
     // piece; same image up to float rounding; for measuring and tests).
     if (const char* env = std::getenv("VOLREN_CUDA_SEGMENTS")) {
@@ -392,8 +399,12 @@ class CudaBackend final : public detail::BackendImpl {
       const Volume& absorption = *p.pass->absorption;
       const auto occ = occupancy_.find(absorption.id());
       const bool skip = skip_empty_space_ && !absorption.is_constant() && occ != occupancy_.end();
+      const core::UniformRuns runs =
+          skip && uniform_runs_
+              ? core::uniform_runs_for(*p.pass, params, DeviceOccupancy::kCellVoxels)
+              : core::UniformRuns{};
       const core::SkipEmptySpace skipper{skip ? occ->second.grid() : core::OccupancyGrid{},
-                                         params.box_half};
+                                         params.box_half, runs.emission, runs.emission_constant};
       const int parts = segments[i];
       const unsigned int tasks = tiles * static_cast<unsigned int>(parts);
       for (unsigned int begin = 0; begin < tasks; begin += tasks_per_launch_, ++counter) {
@@ -573,6 +584,7 @@ class CudaBackend final : public detail::BackendImpl {
 
   std::map<std::uint64_t, DeviceOccupancy> occupancy_;  ///< by absorption volume id
   bool skip_empty_space_ = true;
+  bool uniform_runs_ = true;  ///< closed-form runs through uniform cells (VOLREN_CUDA_UNIFORM_RUNS)
   int device_;
   std::string name_;
   int max_dimension_ = 0;

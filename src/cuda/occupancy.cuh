@@ -6,6 +6,8 @@
 // the resident cudaArray by two kernels (sub-cell flags, then dilation into
 // cells) whenever the volume's version changes, and read by the integrator's
 // SkipEmptySpace iterator. The skip is exact: skipped samples have a == 0.
+// Two more kernels mark the uniform cells (one non-zero value over the cell
+// and its neighbours), as core::build_occupancy does on the host.
 #pragma once
 
 #include <cuda_runtime.h>
@@ -19,6 +21,11 @@ namespace volren::cuda {
 
 class DeviceOccupancy {
  public:
+  /// Voxels per cell side on the GPU (the host's core::kCellVoxels is 4): a
+  /// cell crossing (a dependent load and the exit computation) costs more
+  /// than the texture fetches small cells would save. Any size >= 3 is exact.
+  static constexpr int kCellVoxels = 16;
+
   DeviceOccupancy() = default;
   ~DeviceOccupancy() { release(); }
   DeviceOccupancy(const DeviceOccupancy&) = delete;
@@ -34,7 +41,7 @@ class DeviceOccupancy {
              cudaStream_t stream);
 
   core::OccupancyGrid grid() const;
-  std::size_t bytes() const { return cell_bytes_ + sub_bytes_; }
+  std::size_t bytes() const { return cell_bytes_ * (1 + 1 + 2 * sizeof(float)) + sub_bytes_; }
   std::uint64_t builds() const { return builds_; }
   void release() noexcept;
 
@@ -47,6 +54,9 @@ class DeviceOccupancy {
   int mx_ = 0, my_ = 0, mz_ = 0;
   std::uint8_t* cells_ = nullptr;
   std::uint8_t* sub_ = nullptr;
+  std::uint8_t* constant_ = nullptr;  ///< per cell: its voxels hold one finite value
+  float* value_ = nullptr;            ///< per cell: its first voxel, as sampled
+  float* uniform_ = nullptr;          ///< per cell: the value of a kUniformCell
   std::size_t cell_bytes_ = 0;
   std::size_t sub_bytes_ = 0;
   std::uint64_t builds_ = 0;

@@ -4,6 +4,7 @@
 // tests/test_accuracy.cpp, so this bounds the CUDA error against the spec.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 #include <random>
@@ -208,6 +209,41 @@ TEST_F(CudaPhantom, SegmentedRaysMatchWholeRays) {
       for (std::size_t i = 3; i < anatomy.rgba.size(); i += 4) stopped += anatomy.rgba[i] > 0.95f;
       EXPECT_GT(stopped, anatomy.rgba.size() / 4 / 40) << "the dense variant must stop many rays";
     }
+  }
+}
+
+// A background floor (every anatomy voxel >= 0.01, as bench --floor): away
+// from the body the cells are uniform and composited in closed form. The
+// image matches the CPU's (which has its own uniform cells, 4 voxels a side)
+// and the GPU's own sample-by-sample image (VOLREN_CUDA_UNIFORM_RUNS=0), also
+// in the dense variant where rays stop inside the floor.
+TEST_F(CudaPhantom, FloorRunsMatchSampleBySample) {
+  VOLREN_REQUIRE_CUDA();
+  const auto src = phantom_->anatomy.view<float>();
+  std::vector<float> raised(src.begin(), src.end());
+  for (float& v : raised) v = std::max(v, 0.01f);
+  const Volume floored = Volume::from_vector(phantom_->anatomy.dims(), std::move(raised));
+  for (float density : {1.0f, 60.0f}) {
+    SCOPED_TRACE("absorption factor " + std::to_string(density));
+    Pass pass = channel(floored, {1, 1, 1});
+    pass.factors.absorption = density;
+    const Camera cam = camera(35.0);
+    const Image reference = cpu_renderer().render(pass, cam, 203, 127);
+    ASSERT_GT(l2_norm(reference), 1e-3);
+    Renderer runs = cuda_renderer();
+    ASSERT_EQ(setenv("VOLREN_CUDA_UNIFORM_RUNS", "0", 1), 0);
+    Renderer steps = cuda_renderer();
+    unsetenv("VOLREN_CUDA_UNIFORM_RUNS");
+    const Image a = runs.render(pass, cam, 203, 127);
+    const Image b = steps.render(pass, cam, 203, 127);
+    EXPECT_TRUE(all_finite(a));
+    const double err_runs = relative_l2(a, reference), err_steps = relative_l2(b, reference);
+    std::printf("floor 0.01, absorption x%.0f: relative L2 vs CPU %.3e (runs), %.3e (sample by "
+                "sample); runs vs samples %.3e\n",
+                density, err_runs, err_steps, relative_l2(a, b));
+    EXPECT_LT(err_runs, kTolerance);
+    EXPECT_LT(err_steps, kTolerance);
+    EXPECT_LT(relative_l2(a, b), 1e-3);
   }
 }
 
