@@ -177,6 +177,9 @@ PreparedScene prepare_scene(std::span<const Pass> passes, const Camera& camera, 
         require_finite(leaf.threshold, lat + ".threshold");
         check_voxels(leaf.volume, lat, pass.allow_nonfinite, warn);
         mask.threshold[l] = leaf.threshold;
+        // A leaf over the emission volume reads the sample's e (the same
+        // fetch at the same point) instead of fetching it again.
+        if (leaf.volume.same_as(*pass.emission)) mask.emission_leaves |= 1u << l;
       }
       mask.program_length = static_cast<int>(mf.mask.program().size());
       for (int c = 0; c < mask.program_length; ++c) mask.program[c] = mf.mask.program()[c];

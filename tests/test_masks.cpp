@@ -67,9 +67,12 @@ TEST(Masks, MatchFloat64Reference) {
       Mask::threshold(inner, 0.2f).intersect(Mask::threshold(half, 0.5f)),
       Mask::threshold(half, 0.5f).subtract(Mask::threshold(inner, 0.4f)),
       Mask::threshold(third, 0.3f).unite(Mask::threshold(inner, 0.3f).intersect(Mask::threshold(half, 0.5f))),
+      // The case study's shape: leaves over the emission volume itself (they
+      // read the sample's own e) and a half-space.
+      Mask::threshold(e, 10.0f).subtract(Mask::threshold(e, 30.0f)).unite(Mask::threshold(half, 0.5f)),
   };
   std::vector<Factors> factors = {{0.2f, 1.0f, 1.0f}, {0.2f, 0.2f, 0.5f}, {3.0f, 0.0f, 1.0f},
-                                  {1.0f, 2.5f, 0.0f}, {0.5f, 0.5f, 2.0f}};
+                                  {1.0f, 2.5f, 0.0f}, {0.5f, 0.5f, 2.0f}, {0.2f, 0.2f, 1.0f}};
   Renderer renderer({.backend = Backend::cpu, .threads = 2});
   double worst = 0.0;
   for (std::size_t i = 0; i < masks.size(); ++i) {

@@ -102,13 +102,16 @@ VOLREN_HD_INLINE Vec3 illumination_at(const PassParams& P, const Sampler& S, Vec
 
 /// Whether q lies inside the pass's mask: the postfix program evaluated with a
 /// bit stack (no arrays indexed at run time, so nothing spills on the GPU).
+/// `e` is the unscaled emission sample at q: leaves over the emission volume
+/// use it rather than fetching the same value again.
 template <class Sampler>
-VOLREN_HD_INLINE bool inside_mask(const MaskParams& M, const Sampler& S, Vec3 q) {
+VOLREN_HD_INLINE bool inside_mask(const MaskParams& M, const Sampler& S, Vec3 q, float e) {
   unsigned stack = 0;
   for (int i = 0; i < M.program_length; ++i) {
     const int code = M.program[i];
     if (code >= 0) {
-      stack = (stack << 1) | (S.sample_mask(code, q) > M.threshold[code] ? 1u : 0u);
+      const float v = (M.emission_leaves >> code) & 1u ? e : S.sample_mask(code, q);
+      stack = (stack << 1) | (v > M.threshold[code] ? 1u : 0u);
     } else {
       const unsigned b = stack & 1u, a = (stack >> 1) & 1u;
       stack >>= 2;
@@ -225,9 +228,10 @@ VOLREN_HD_INLINE Rgba integrate_samples(const PassParams& P, const Sampler& S, c
     a *= P.f_a;
     // alpha = 1 - exp(0) = 0 exactly: the sample cannot change S.
     if (a == 0.0f) continue;
+    const float e_raw = e;
     e *= P.f_e;
     float f_r = P.f_r;
-    if (P.mask.program_length > 0 && inside_mask(P.mask, S, q)) {
+    if (P.mask.program_length > 0 && inside_mask(P.mask, S, q, e_raw)) {
       a *= P.mask.f_a;
       if (a == 0.0f) continue;
       e *= P.mask.f_e;

@@ -33,6 +33,7 @@ struct MaskParams {
   int program_length;               ///< 0 = no mask
   int program[kMaxMaskProgram];     ///< >= 0: push leaf; -1 unite, -2 intersect, -3 subtract
   float threshold[kMaxMaskLeaves];  ///< inside leaf i where its sample > threshold[i]
+  unsigned emission_leaves;         ///< bit i set: leaf i's volume is E (its sample is e)
   float f_e, f_a, f_r;              ///< factors applied inside the mask
 };
 
