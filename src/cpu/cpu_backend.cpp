@@ -108,7 +108,9 @@ class CpuBackend final : public BackendImpl {
       core::PassParams params = pp.params;
       params.lights = pp.lights.data();
       const core::OccupancyData& occupancy = occupancy_for(*pp.pass->absorption, used);
-      const core::UniformRuns runs = core::uniform_runs_for(*pp.pass, params, core::kCellVoxels);
+      const core::UniformRuns runs = uniform_runs_
+                                         ? core::uniform_runs_for(*pp.pass, params, core::kCellVoxels)
+                                         : core::UniformRuns{};
       const core::SkipEmptySpace iterator{occupancy.view(), params.box_half, runs.emission,
                                           runs.emission_constant};
       switch (pp.pass->emission->type()) {
@@ -170,6 +172,11 @@ class CpuBackend final : public BackendImpl {
   bool use_v3_ = cpu_has_x86_64_v3() && std::getenv("VOLREN_CPU_BASELINE") == nullptr;
 #endif
   std::map<std::uint64_t, core::OccupancyData> occupancy_;
+  /// VOLREN_CPU_UNIFORM_RUNS=0 composites uniform cells sample by sample (for measuring).
+  bool uniform_runs_ = [] {
+    const char* env = std::getenv("VOLREN_CPU_UNIFORM_RUNS");
+    return env == nullptr || std::string(env) != "0";
+  }();
 };
 
 }  // namespace
