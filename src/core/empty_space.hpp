@@ -19,6 +19,7 @@
 #pragma once
 
 #include <cstdint>
+#include <type_traits>
 
 #include "core/ray.hpp"
 #include "core/sampler.hpp"
@@ -56,27 +57,39 @@ VOLREN_HD_INLINE int first_sample_at_or_after(float t, float t0, float dt, int c
   return kf >= static_cast<float>(count) ? count : -floor_to_int(-kf);  // ceil
 }
 
-/// Sample iterator for integrate_ray() that skips unoccupied cells. It keeps
-/// per-ray state (the occupied cell the ray is in and where it leaves it), so
-/// integrate_ray() uses a copy per ray. When next() returns k inside a
-/// uniform cell (and `emission` allows runs), run_end > k: samples
-/// k <= j < run_end all lie in that cell and have absorption run_a and
-/// emission run_e (unscaled, as sampled) and no reflected light.
-struct SkipEmptySpace {
-  OccupancyGrid grid;
-  Vec3 box_half;  ///< b of the pass
+/// Per-ray state of uniform runs (SkipCells<true>): where the emission comes
+/// from, and the run next() found last.
+struct UniformRunState {
   UniformEmission emission = UniformEmission::off;
   float emission_constant = 0.0f;  ///< E's value when emission == constant
-  float occupied_until = -1.0f;  ///< samples with t < this lie in a known occupied cell
-  int run_end = -1;   ///< see above; <= k when next() returned no run
+  int run_end = -1;   ///< see SkipCells; <= k when next() returned no run
   float run_a = 0.0f;
   float run_e = 0.0f;
+};
+struct NoUniformRuns {};
+
+/// Sample iterator for integrate_ray() that skips unoccupied cells. It keeps
+/// per-ray state (the occupied cell the ray is in and where it leaves it), so
+/// integrate_ray() uses a copy per ray. With kUniformRuns, when next()
+/// returns k inside a uniform cell (and runs.emission allows runs),
+/// runs.run_end > k: samples k <= j < run_end all lie in that cell and have
+/// absorption runs.run_a and emission runs.run_e (unscaled, as sampled) and
+/// no reflected light. Without it the iterator is what it was before uniform
+/// cells existed (the GPU keeps that kernel where runs are off: fewer
+/// registers).
+template <bool kUniformRuns>
+struct SkipCells {
+  OccupancyGrid grid;
+  Vec3 box_half;  ///< b of the pass
+  float occupied_until = -1.0f;  ///< samples with t < this lie in a known occupied cell
+  using RunState = std::conditional_t<kUniformRuns, UniformRunState, NoUniformRuns>;
+  RunState runs{};
 
   VOLREN_HD_INLINE int next(int k, const Ray& ray, float t0, float dt, int count) {
     const Vec3 b = box_half;
     while (k < count) {
       const float t = t0 + static_cast<float>(k) * dt;
-      if (t < occupied_until) return k;  // (run_end is not reset: it is < k here)
+      if (t < occupied_until) return k;  // (runs.run_end is not reset: it is < k here)
       const Vec3 p = ray.origin + t * ray.dir;
       const Vec3 q = box_from_world(p, b);
       int c[3];
@@ -114,23 +127,27 @@ struct SkipEmptySpace {
       // Samples before t_exit are in this cell (up to rounding, which the
       // grid's dilation, and for uniform cells the ring of cells around it,
       // absorbs).
-      const bool run = code == kUniformCell && emission != UniformEmission::off;
+      bool run = false;
+      if constexpr (kUniformRuns) run = code == kUniformCell && runs.emission != UniformEmission::off;
       if (code != kEmptyCell && !run) {
         occupied_until = t_exit;  // no lookup needed for the samples before t_exit
         return k;
       }
       const int k_exit = t_exit >= 3.402823466e+38f ? count  // the rest of the ray stays here
                                                     : first_sample_at_or_after(t_exit, t0, dt, count);
-      if (run) {
+      if constexpr (kUniformRuns) {
+        if (run) {
 #if defined(__CUDA_ARCH__)
-        run_a = __ldg(grid.uniform + cell);
+          runs.run_a = __ldg(grid.uniform + cell);
 #else
-        run_a = grid.uniform[cell];
+          runs.run_a = grid.uniform[cell];
 #endif
-        run_e = emission == UniformEmission::from_absorption ? run_a : emission_constant;
-        run_end = k_exit > k ? k_exit : k + 1;
-        occupied_until = -1.0f;  // the run is consumed whole: look the next sample up
-        return k;
+          runs.run_e =
+              runs.emission == UniformEmission::from_absorption ? runs.run_a : runs.emission_constant;
+          runs.run_end = k_exit > k ? k_exit : k + 1;
+          occupied_until = -1.0f;  // the run is consumed whole: look the next sample up
+          return k;
+        }
       }
       if (k_exit >= count) return count;
       k = k_exit > k ? k_exit : k + 1;
@@ -138,5 +155,19 @@ struct SkipEmptySpace {
     return count;
   }
 };
+
+/// Empty-space skipping alone, and with uniform runs.
+using SkipEmptySpace = SkipCells<false>;
+using SkipWithRuns = SkipCells<true>;
+
+/// The iterator with uniform runs for a pass whose runs are `emission`
+/// (UniformEmission::off: cells are only skipped) with E's `constant`.
+VOLREN_HD_INLINE SkipWithRuns skip_with_runs(OccupancyGrid grid, Vec3 box_half,
+                                             UniformEmission emission, float constant) {
+  SkipWithRuns s{grid, box_half};
+  s.runs.emission = emission;
+  s.runs.emission_constant = constant;
+  return s;
+}
 
 }  // namespace volren::core

@@ -207,14 +207,14 @@ VOLREN_HD_INLINE Rgba integrate_samples(const PassParams& P, const Sampler& S, c
   for (int k = k_begin; k < k_end; ++k) {
     k = iter.next(k, ray, t0, dt, k_end);
     if (k >= k_end) break;
-    if constexpr (requires { iter.run_end; }) {
-      if (iter.run_end > k) {
-        // Samples k .. run_end - 1 lie in a uniform cell (SkipEmptySpace):
+    if constexpr (requires { iter.runs.run_end; }) {
+      if (iter.runs.run_end > k) {
+        // Samples k .. run_end - 1 lie in a uniform cell (SkipWithRuns):
         // one a, one e, zero gradient, so no reflected light and no mask.
-        const int n = (iter.run_end < k_end ? iter.run_end : k_end) - k;
-        const float a = P.f_a * iter.run_a;
+        const int n = (iter.runs.run_end < k_end ? iter.runs.run_end : k_end) - k;
+        const float a = P.f_a * iter.runs.run_a;
         if (a != 0.0f) {  // (a > 0: the host allows runs only then)
-          const Vec3 s = (P.f_e * iter.run_e * dt) * P.color;
+          const Vec3 s = (P.f_e * iter.runs.run_e * dt) * P.color;
           if (composite_uniform_run(a * dt, s, P.tau, n, acc)) break;
         }
         k += n - 1;

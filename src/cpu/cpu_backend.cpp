@@ -19,7 +19,7 @@ constexpr int kTile = 16;
 /// Integrates the rays of pixels [x0, x1) x [y0, y1) and adds them to `out`.
 template <class Sampler>
 VOLREN_HD_INLINE void render_tile(const core::PassParams& params, const Sampler& sampler,
-                                  const core::SkipEmptySpace& iterator,
+                                  const core::SkipWithRuns& iterator,
                                   const core::CameraParams& cam, int x0, int x1, int y0, int y1,
                                   Image& out) {
   for (int y = y0; y < y1; ++y) {
@@ -37,7 +37,7 @@ VOLREN_HD_INLINE void render_tile(const core::PassParams& params, const Sampler&
 
 template <class Sampler>
 void render_tile_baseline(const core::PassParams& params, const Sampler& sampler,
-                          const core::SkipEmptySpace& iterator, const core::CameraParams& cam,
+                          const core::SkipWithRuns& iterator, const core::CameraParams& cam,
                           int x0, int x1, int y0, int y1, Image& out) {
   render_tile(params, sampler, iterator, cam, x0, x1, y0, y1, out);
 }
@@ -52,7 +52,7 @@ void render_tile_baseline(const core::PassParams& params, const Sampler& sampler
 /// only; other compilers build the baseline loop alone.)
 template <class Sampler>
 __attribute__((target("arch=x86-64-v3"))) void render_tile_v3(
-    const core::PassParams& params, const Sampler& sampler, const core::SkipEmptySpace& iterator,
+    const core::PassParams& params, const Sampler& sampler, const core::SkipWithRuns& iterator,
     const core::CameraParams& cam, int x0, int x1, int y0, int y1, Image& out) {
   render_tile(params, sampler, iterator, cam, x0, x1, y0, y1, out);
 }
@@ -111,8 +111,9 @@ class CpuBackend final : public BackendImpl {
       const core::UniformRuns runs = uniform_runs_
                                          ? core::uniform_runs_for(*pp.pass, params, core::kCellVoxels)
                                          : core::UniformRuns{};
-      const core::SkipEmptySpace iterator{occupancy.view(), params.box_half, runs.emission,
-                                          runs.emission_constant};
+      const core::SkipWithRuns iterator =
+          core::skip_with_runs(occupancy.view(), params.box_half, runs.emission,
+                               runs.emission_constant);
       switch (pp.pass->emission->type()) {
         case SampleType::float32:
           render_pass(scene, params, make_sampler<float>(*pp.pass), iterator, out);
@@ -132,7 +133,7 @@ class CpuBackend final : public BackendImpl {
   /// Adds one pass to `out`, tile by tile.
   template <class Sampler>
   void render_pass(const PreparedScene& scene, const core::PassParams& params,
-                   const Sampler& sampler, const core::SkipEmptySpace& iterator, Image& out) {
+                   const Sampler& sampler, const core::SkipWithRuns& iterator, Image& out) {
     const int tiles_x = (scene.width + kTile - 1) / kTile;
     const int tiles_y = (scene.height + kTile - 1) / kTile;
     const core::CameraParams cam = scene.camera;

@@ -269,12 +269,15 @@ class CudaBackend final : public detail::BackendImpl {
     }
     max_dimension_ = kMaxImageDimension;
     // The persistent grid: as many blocks as can be resident at once.
-    int blocks_skip = 0, blocks_all = 0;
+    int blocks_skip = 0, blocks_runs = 0, blocks_all = 0;
     VOLREN_CUDA_CHECK(cudaOccupancyMaxActiveBlocksPerMultiprocessor(
         &blocks_skip, render_pass_kernel<core::SkipEmptySpace>, kBlockThreads, 0));
     VOLREN_CUDA_CHECK(cudaOccupancyMaxActiveBlocksPerMultiprocessor(
+        &blocks_runs, render_pass_kernel<core::SkipWithRuns>, kBlockThreads, 0));
+    VOLREN_CUDA_CHECK(cudaOccupancyMaxActiveBlocksPerMultiprocessor(
         &blocks_all, render_pass_kernel<core::AllSamples>, kBlockThreads, 0));
     grid_skip_ = std::max(1, blocks_skip) * prop.multiProcessorCount;
+    grid_runs_ = std::max(1, blocks_runs) * prop.multiProcessorCount;
     grid_all_ = std::max(1, blocks_all) * prop.multiProcessorCount;
     // Where a display watchdog limits kernel run time, split each pass into
     // launches of at most this many tasks (32 pixels each).
@@ -296,11 +299,13 @@ class CudaBackend final : public detail::BackendImpl {
         env && std::strcmp(env, "0") == 0) {
       skip_empty_space_ = false;
     }
-    // VOLREN_CUDA_UNIFORM_RUNS=0 composites uniform cells sample by sample
-    // (same image up to float rounding; for measuring what the closed form gains).
+    // VOLREN_CUDA_UNIFORM_RUNS=1 composites uniform cells in closed form, as
+    // the CPU backend does. Off by default on the GPU until its kernels have
+    // been checked on a device (docs/conventions.md); same image up to float
+    // rounding either way.
     if (const char* env = std::getenv("VOLREN_CUDA_UNIFORM_RUNS");
-        env && std::strcmp(env, "0") == 0) {
-      uniform_runs_ = false;
+        env && std::strcmp(env, "1") == 0) {
+      uniform_runs_ = true;
     }
     // VOLREN_CUDA_SEGMENTS=N cuts every ray into N parts (1: rays in one
     // piece; same image up to float rounding; for measuring and tests).
@@ -342,7 +347,7 @@ class CudaBackend final : public detail::BackendImpl {
       for (const detail::PreparedPass& p : scene.passes) {
         const Volume& a = *p.pass->absorption;
         if (!a.is_constant() && occupancy_.find(a.id()) == occupancy_.end()) {
-          occupancy_bytes += DeviceOccupancy::bytes_for(a.dims());
+          occupancy_bytes += DeviceOccupancy::bytes_for(a.dims(), uniform_runs_);
         }
       }
     }
@@ -403,40 +408,38 @@ class CudaBackend final : public detail::BackendImpl {
           skip && uniform_runs_
               ? core::uniform_runs_for(*p.pass, params, DeviceOccupancy::kCellVoxels)
               : core::UniformRuns{};
-      const core::SkipEmptySpace skipper{skip ? occ->second.grid() : core::OccupancyGrid{},
-                                         params.box_half, runs.emission, runs.emission_constant};
+      const core::OccupancyGrid grid = skip ? occ->second.grid() : core::OccupancyGrid{};
       const int parts = segments[i];
-      const unsigned int tasks = tiles * static_cast<unsigned int>(parts);
-      for (unsigned int begin = 0; begin < tasks; begin += tasks_per_launch_, ++counter) {
-        const unsigned int end = std::min(tasks, begin + tasks_per_launch_);
-        // No more blocks than the tasks can keep busy (small images).
-        const unsigned int wanted = (end - begin + kBlockThreads / 32 - 1) / (kBlockThreads / 32);
-        if (skip) {
-          const unsigned int blocks = std::min(wanted, static_cast<unsigned int>(grid_skip_));
+      // One pass through the render (and, with segments, the combine) kernel
+      // for the iterator type in use, with `grid_blocks` resident blocks.
+      auto launch = [&](auto iterator, int grid_blocks) {
+        const unsigned int tasks = tiles * static_cast<unsigned int>(parts);
+        for (unsigned int begin = 0; begin < tasks; begin += tasks_per_launch_, ++counter) {
+          const unsigned int end = std::min(tasks, begin + tasks_per_launch_);
+          // No more blocks than the tasks can keep busy (small images).
+          const unsigned int wanted = (end - begin + kBlockThreads / 32 - 1) / (kBlockThreads / 32);
+          const unsigned int blocks = std::min(wanted, static_cast<unsigned int>(grid_blocks));
           render_pass_kernel<<<blocks, kBlockThreads, 0, stream_>>>(
-              params, sampler, scene.camera, output_.data(), i > 0, skipper, counter, begin, end,
+              params, sampler, scene.camera, output_.data(), i > 0, iterator, counter, begin, end,
               parts, segment_out_.data());
-        } else {
-          const unsigned int blocks = std::min(wanted, static_cast<unsigned int>(grid_all_));
-          render_pass_kernel<<<blocks, kBlockThreads, 0, stream_>>>(
-              params, sampler, scene.camera, output_.data(), i > 0, core::AllSamples{}, counter,
-              begin, end, parts, segment_out_.data());
+          VOLREN_CUDA_CHECK_LAUNCH("render_pass_kernel");
         }
-        VOLREN_CUDA_CHECK_LAUNCH("render_pass_kernel");
-      }
-      if (parts > 1) {
-        const unsigned int blocks =
-            static_cast<unsigned int>((pixels + kBlockThreads - 1) / kBlockThreads);
-        if (skip) {
+        if (parts > 1) {
+          const unsigned int blocks =
+              static_cast<unsigned int>((pixels + kBlockThreads - 1) / kBlockThreads);
           combine_segments_kernel<<<blocks, kBlockThreads, 0, stream_>>>(
-              params, sampler, scene.camera, output_.data(), i > 0, skipper, parts,
+              params, sampler, scene.camera, output_.data(), i > 0, iterator, parts,
               segment_out_.data());
-        } else {
-          combine_segments_kernel<<<blocks, kBlockThreads, 0, stream_>>>(
-              params, sampler, scene.camera, output_.data(), i > 0, core::AllSamples{}, parts,
-              segment_out_.data());
+          VOLREN_CUDA_CHECK_LAUNCH("combine_segments_kernel");
         }
-        VOLREN_CUDA_CHECK_LAUNCH("combine_segments_kernel");
+      };
+      if (!skip) {
+        launch(core::AllSamples{}, grid_all_);
+      } else if (runs.emission != core::UniformEmission::off) {
+        launch(core::skip_with_runs(grid, params.box_half, runs.emission, runs.emission_constant),
+               grid_runs_);
+      } else {
+        launch(core::SkipEmptySpace{grid, params.box_half}, grid_skip_);
       }
     }
     VOLREN_CUDA_CHECK(cudaEventRecord(events_[2], stream_));
@@ -506,7 +509,8 @@ class CudaBackend final : public detail::BackendImpl {
       const Volume& a = *p.pass->absorption;
       if (a.is_constant()) continue;
       used[a.id()] = true;
-      occupancy_[a.id()].build(a.id(), a.version(), cache_->array(a.id()), a.dims(), stream_);
+      occupancy_[a.id()].build(a.id(), a.version(), cache_->array(a.id()), a.dims(), uniform_runs_,
+                               stream_);
     }
     for (auto it = occupancy_.begin(); it != occupancy_.end();) {
       it = used.count(it->first) ? std::next(it) : occupancy_.erase(it);
@@ -584,7 +588,7 @@ class CudaBackend final : public detail::BackendImpl {
 
   std::map<std::uint64_t, DeviceOccupancy> occupancy_;  ///< by absorption volume id
   bool skip_empty_space_ = true;
-  bool uniform_runs_ = true;  ///< closed-form runs through uniform cells (VOLREN_CUDA_UNIFORM_RUNS)
+  bool uniform_runs_ = false;  ///< closed-form runs through uniform cells (VOLREN_CUDA_UNIFORM_RUNS)
   int device_;
   std::string name_;
   int max_dimension_ = 0;
@@ -597,7 +601,8 @@ class CudaBackend final : public detail::BackendImpl {
   std::size_t segment_buffer_bytes_ = kSegmentBufferBytes;  ///< most for segment_out_
   DeviceBuffer<Light> lights_;
   DeviceBuffer<unsigned int> task_counters_;  ///< one per kernel launch of a frame
-  int grid_skip_ = 1;                         ///< resident blocks of the two kernel instances
+  int grid_skip_ = 1;                         ///< resident blocks of the kernel instances
+  int grid_runs_ = 1;
   int grid_all_ = 1;
   unsigned int tasks_per_launch_ = 0xffffffffu / 2;
   std::vector<Light> host_lights_;

@@ -92,18 +92,18 @@ int cells_along(std::size_t n) { return static_cast<int>((n + kCell - 1) / kCell
 
 }  // namespace
 
-std::size_t DeviceOccupancy::bytes_for(Dims n) {
+std::size_t DeviceOccupancy::bytes_for(Dims n, bool uniform) {
   const std::size_t mx = cells_along(n.x), my = cells_along(n.y), mz = cells_along(n.z);
   const std::size_t sub = static_cast<std::size_t>(kSub) * kSub * kSub;
-  return mx * my * mz * (1 + sub + 1 + 2 * sizeof(float));
+  return mx * my * mz * (1 + sub + (uniform ? 1 + 2 * sizeof(float) : 0));
 }
 
 void DeviceOccupancy::build(std::uint64_t id, std::uint64_t version, cudaArray_t array, Dims n,
-                            cudaStream_t stream) {
+                            bool uniform, cudaStream_t stream) {
   if (id == id_ && version == version_ && array == source_ && cells_ != nullptr) return;
-  if (!(n == dims_) || cells_ == nullptr) {
+  if (!(n == dims_) || cells_ == nullptr || uniform != (uniform_ != nullptr)) {
     release();
-    const std::size_t need = bytes_for(n);
+    const std::size_t need = bytes_for(n, uniform);
     std::size_t free_bytes = 0, total_bytes = 0;
     VOLREN_CUDA_CHECK(cudaMemGetInfo(&free_bytes, &total_bytes));
     if (need > free_bytes) {
@@ -118,9 +118,11 @@ void DeviceOccupancy::build(std::uint64_t id, std::uint64_t version, cudaArray_t
     sub_bytes_ = cell_bytes_ * kSub * kSub * kSub;
     VOLREN_CUDA_CHECK_ALLOC(cudaMalloc(&cells_, cell_bytes_));
     VOLREN_CUDA_CHECK_ALLOC(cudaMalloc(&sub_, sub_bytes_));
-    VOLREN_CUDA_CHECK_ALLOC(cudaMalloc(&constant_, cell_bytes_));
-    VOLREN_CUDA_CHECK_ALLOC(cudaMalloc(&value_, cell_bytes_ * sizeof(float)));
-    VOLREN_CUDA_CHECK_ALLOC(cudaMalloc(&uniform_, cell_bytes_ * sizeof(float)));
+    if (uniform) {
+      VOLREN_CUDA_CHECK_ALLOC(cudaMalloc(&constant_, cell_bytes_));
+      VOLREN_CUDA_CHECK_ALLOC(cudaMalloc(&value_, cell_bytes_ * sizeof(float)));
+      VOLREN_CUDA_CHECK_ALLOC(cudaMalloc(&uniform_, cell_bytes_ * sizeof(float)));
+    }
     dims_ = n;
   }
   {
@@ -155,13 +157,15 @@ void DeviceOccupancy::build(std::uint64_t id, std::uint64_t version, cudaArray_t
   const dim3 cell_grid((mx_ + 31) / 32, (my_ + 7) / 8, mz_);
   dilate_cells<<<cell_grid, block, 0, stream>>>(sub_, sx, sy, sz, mx_, my_, mz_, cells_);
   VOLREN_CUDA_CHECK_LAUNCH("dilate_cells");
-  constant_cells<<<static_cast<unsigned int>(cell_bytes_), 128, 0, stream>>>(
-      point_texture_, static_cast<int>(n.x), static_cast<int>(n.y), static_cast<int>(n.z), mx_, my_,
-      constant_, value_);
-  VOLREN_CUDA_CHECK_LAUNCH("constant_cells");
-  mark_uniform_cells<<<cell_grid, block, 0, stream>>>(constant_, value_, mx_, my_, mz_, cells_,
-                                                      uniform_);
-  VOLREN_CUDA_CHECK_LAUNCH("mark_uniform_cells");
+  if (uniform_) {
+    constant_cells<<<static_cast<unsigned int>(cell_bytes_), 128, 0, stream>>>(
+        point_texture_, static_cast<int>(n.x), static_cast<int>(n.y), static_cast<int>(n.z), mx_,
+        my_, constant_, value_);
+    VOLREN_CUDA_CHECK_LAUNCH("constant_cells");
+    mark_uniform_cells<<<cell_grid, block, 0, stream>>>(constant_, value_, mx_, my_, mz_, cells_,
+                                                        uniform_);
+    VOLREN_CUDA_CHECK_LAUNCH("mark_uniform_cells");
+  }
   id_ = id;
   version_ = version;
   ++builds_;

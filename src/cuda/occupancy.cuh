@@ -31,17 +31,20 @@ class DeviceOccupancy {
   DeviceOccupancy(const DeviceOccupancy&) = delete;
   DeviceOccupancy& operator=(const DeviceOccupancy&) = delete;
 
-  /// Device bytes build() needs for a volume of dims n (cells plus sub-cells).
-  static std::size_t bytes_for(Dims n);
+  /// Device bytes build() needs for a volume of dims n (cells plus sub-cells,
+  /// and the uniform-cell buffers when `uniform`).
+  static std::size_t bytes_for(Dims n, bool uniform);
 
   /// (Re)builds the grid from `array` (the volume's voxels, dims n) on `stream`
-  /// unless it already describes (id, version). Buffers are reused when the
-  /// dims do not change.
-  void build(std::uint64_t id, std::uint64_t version, cudaArray_t array, Dims n,
+  /// unless it already describes (id, version); with `uniform`, uniform cells
+  /// are marked too. Buffers are reused when the dims do not change.
+  void build(std::uint64_t id, std::uint64_t version, cudaArray_t array, Dims n, bool uniform,
              cudaStream_t stream);
 
   core::OccupancyGrid grid() const;
-  std::size_t bytes() const { return cell_bytes_ * (1 + 1 + 2 * sizeof(float)) + sub_bytes_; }
+  std::size_t bytes() const {
+    return cell_bytes_ * (uniform_ ? 2 + 2 * sizeof(float) : 1) + sub_bytes_;
+  }
   std::uint64_t builds() const { return builds_; }
   void release() noexcept;
 

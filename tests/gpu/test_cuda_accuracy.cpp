@@ -213,10 +213,10 @@ TEST_F(CudaPhantom, SegmentedRaysMatchWholeRays) {
 }
 
 // A background floor (every anatomy voxel >= 0.01, as bench --floor): away
-// from the body the cells are uniform and composited in closed form. The
-// image matches the CPU's (which has its own uniform cells, 4 voxels a side)
-// and the GPU's own sample-by-sample image (VOLREN_CUDA_UNIFORM_RUNS=0), also
-// in the dense variant where rays stop inside the floor.
+// from the body the cells are uniform, and with VOLREN_CUDA_UNIFORM_RUNS=1
+// composited in closed form. The image matches the CPU's (which has its own
+// uniform cells, 4 voxels a side) and the GPU's default sample-by-sample
+// image, also in the dense variant where rays stop inside the floor.
 TEST_F(CudaPhantom, FloorRunsMatchSampleBySample) {
   VOLREN_REQUIRE_CUDA();
   const auto src = phantom_->anatomy.view<float>();
@@ -230,9 +230,9 @@ TEST_F(CudaPhantom, FloorRunsMatchSampleBySample) {
     const Camera cam = camera(35.0);
     const Image reference = cpu_renderer().render(pass, cam, 203, 127);
     ASSERT_GT(l2_norm(reference), 1e-3);
-    Renderer runs = cuda_renderer();
-    ASSERT_EQ(setenv("VOLREN_CUDA_UNIFORM_RUNS", "0", 1), 0);
     Renderer steps = cuda_renderer();
+    ASSERT_EQ(setenv("VOLREN_CUDA_UNIFORM_RUNS", "1", 1), 0);
+    Renderer runs = cuda_renderer();
     unsetenv("VOLREN_CUDA_UNIFORM_RUNS");
     const Image a = runs.render(pass, cam, 203, 127);
     const Image b = steps.render(pass, cam, 203, 127);
