@@ -44,11 +44,11 @@ struct OccupancyGrid {
   Vec3 cells_per_q;  ///< cells per unit of normalized coordinate: n_A / cell voxels per axis
 };
 
-/// Where a uniform cell's emission comes from, for SkipEmptySpace::emission.
+/// Where a uniform cell's emission comes from (UniformRunState::emission).
 enum class UniformEmission : int {
   off = 0,              ///< no uniform runs (the pass's samples may differ inside a uniform cell)
   from_absorption = 1,  ///< E is the absorption volume: e = the cell's value
-  constant = 2,         ///< E is a constant volume: e = SkipEmptySpace::emission_constant
+  constant = 2,         ///< E is a constant volume: e = UniformRunState::emission_constant
 };
 
 /// The index of the first sample t_k = t0 + k*dt with t_k >= t (k <= count).

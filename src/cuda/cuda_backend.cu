@@ -119,7 +119,8 @@ __device__ __forceinline__ void store_pixel(float4* out, std::size_t i, const co
 /// (segment s of pixel i at s * pixels + i) and combine_segments_kernel
 /// composites them. `next_task` counts the tasks handed out; it starts at 0.
 /// `Iterator` is core::SkipEmptySpace (exact empty-space skipping over the
-/// absorption volume's occupancy grid) or core::AllSamples.
+/// absorption volume's occupancy grid), core::SkipWithRuns (the same, with
+/// uniform cells composited in closed form) or core::AllSamples.
 template <class Iterator>
 __global__ void __launch_bounds__(kBlockThreads, VOLREN_CUDA_MIN_BLOCKS)
     render_pass_kernel(core::PassParams params, TextureSampler sampler, core::CameraParams camera,
