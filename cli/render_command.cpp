@@ -257,7 +257,9 @@ int frame_width(const volren::Scene& scene) {
                                                                                 : scene.width;
 }
 
-volren::Image render_frame(const Job& job, int frame) {
+/// Renders frame `frame` of the job's scene into `image`, reusing its storage when the size
+/// matches (a movie renders every frame into one image: no fresh 6 MB allocation per frame).
+void render_frame_into(const Job& job, int frame, volren::Image& image) {
   const volren::Scene& s = job.scene;
   std::vector<volren::Pass> animated;
   std::span<const volren::Pass> passes = s.passes;
@@ -267,17 +269,23 @@ volren::Image render_frame(const Job& job, int frame) {
     passes = animated;
     camera = volren::animate_camera(s.camera, *s.animation, frame);
   }
-  volren::Image image;
   try {
-    image = s.stereo
-                ? volren::render_stereo(*job.renderer, passes, camera, s.width, s.height, *s.stereo)
-                : job.renderer->render(passes, camera, s.width, s.height);
+    if (s.stereo) {
+      image = volren::render_stereo(*job.renderer, passes, camera, s.width, s.height, *s.stereo);
+    } else {
+      job.renderer->render_into(passes, camera, s.width, s.height, image);
+    }
   } catch (const Error& e) {
     print_warnings(*job.renderer);
     if (!s.animation) throw;
     throw Error(e.category(), "frame " + std::to_string(frame), e.what());
   }
   print_warnings(*job.renderer);
+}
+
+volren::Image render_frame(const Job& job, int frame) {
+  volren::Image image;
+  render_frame_into(job, frame, image);
   return image;
 }
 
@@ -359,9 +367,10 @@ int render_movie(const Job& job, const fs::path& out, OutputKind kind) {
     volren::check_host_allocation(frame_floats * static_cast<std::size_t>(count), sizeof(float),
                                   "frames");
     rgb.resize(frame_floats * static_cast<std::size_t>(count));
+    volren::Image img;
     for (int f = first; f < last; ++f) {
       check_interrupted();
-      const volren::Image img = render_frame(job, f);
+      render_frame_into(job, f, img);
       range.extend(img, "frame");
       float* dst = rgb.data() + frame_floats * static_cast<std::size_t>(f - first);
       for (std::size_t p = 0; p < frame_floats / 3; ++p) {
@@ -401,9 +410,11 @@ int render_movie(const Job& job, const fs::path& out, OutputKind kind) {
       }
     }
   } else {
+    volren::Image img;
     for (int f = first; f < last; ++f) {
       check_interrupted();
-      range.extend(render_frame(job, f), "frame");
+      render_frame_into(job, f, img);
+      range.extend(img, "frame");
       progress.step("pass 1/2");
     }
     for (int f = first; f < last; ++f) {
