@@ -210,15 +210,8 @@ UniformRuns uniform_runs_for(const Pass& pass, const PassParams& params, int cel
     runs.emission = UniformEmission::from_absorption;
   } else if (e.is_constant()) {
     runs.emission = UniformEmission::constant;
-    switch (e.type()) {
-      case SampleType::float32: runs.emission_constant = static_cast<const float*>(e.data())[0]; break;
-      case SampleType::uint16:
-        runs.emission_constant = normalized_sample(static_cast<const std::uint16_t*>(e.data())[0]);
-        break;
-      case SampleType::uint8:
-        runs.emission_constant = normalized_sample(static_cast<const std::uint8_t*>(e.data())[0]);
-        break;
-    }
+    // The constant as the sampler reads it (its 1x1x1 case: the one voxel, normalized).
+    runs.emission_constant = sample_trilinear(VolumeView{e.data(), e.type(), 1, 1, 1}, Vec3{});
   }
   return runs;
 }

@@ -42,9 +42,7 @@ class DeviceOccupancy {
              cudaStream_t stream);
 
   core::OccupancyGrid grid() const;
-  std::size_t bytes() const {
-    return cell_bytes_ * (uniform_ ? 2 + 2 * sizeof(float) : 1) + sub_bytes_;
-  }
+  std::size_t bytes() const { return cells_ ? bytes_for(dims_, uniform_ != nullptr) : 0; }
   std::uint64_t builds() const { return builds_; }
   void release() noexcept;
 
