@@ -52,12 +52,7 @@ TEST(EmptySpace, SkippingGivesBitIdenticalImages) {
   const Volume a_half = sparse_volume({64, 48, 40}, 12, 2);
   const Volume hg = henyey_greenstein(16, 0.5f);
   for (int variant = 0; variant < 4; ++variant) {
-    Pass pass;
-    pass.emission = e;
-    pass.absorption = variant % 2 == 0 ? e : a_half;
-    pass.illumination = hg;
-    pass.lights = {{{0.0f, 5.0f, -5.0f}, {1.0f, 0.8f, 0.6f}}};
-    pass.element_size = {1.0f, 1.2f, 0.8f};
+    Pass pass = test::lit_pass(e, variant % 2 == 0 ? e : a_half, hg);
     pass.opacity_threshold = variant < 2 ? 0.95f : 1.0f;
     Camera cam;
     cam.rotate(20.0 * variant, 35.0, -10.0 * variant);

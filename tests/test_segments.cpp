@@ -108,12 +108,7 @@ TEST(Segments, CutRaysGiveTheWholeRayImage) {
     // Blobs over a faint background (no empty space) or in zero (sparse).
     const Volume e = test::blob_volume({61, 47, 39}, 20 + variant, 14,
                                        {3.0f, 6.0f, 2.0f, variant % 2 ? 0.0f : 0.02f});
-    Pass pass;
-    pass.emission = e;
-    pass.absorption = e;
-    pass.illumination = hg;
-    pass.lights = {{{0.0f, 5.0f, -5.0f}, {1.0f, 0.8f, 0.6f}}};
-    pass.element_size = {1.0f, 1.2f, 0.8f};
+    Pass pass = test::lit_pass(e, e, hg);
     // Variants 0, 1: many rays stop (dense); 2, 3: none reaches tau.
     pass.factors.absorption = variant < 2 ? 150.0f : 0.3f;
     pass.opacity_threshold = 0.95f;

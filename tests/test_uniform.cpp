@@ -148,12 +148,7 @@ TEST(UniformCells, ClosedFormRunMatchesCompositingStepByStep) {
 }
 
 Pass floor_pass(const Volume& v, const Volume& hg) {
-  Pass pass;
-  pass.emission = v;
-  pass.absorption = v;
-  pass.illumination = hg;
-  pass.lights = {{{0.0f, 5.0f, -5.0f}, {1.0f, 0.8f, 0.6f}}};
-  pass.element_size = {1.0f, 1.2f, 0.8f};
+  Pass pass = test::lit_pass(v, v, hg);
   pass.factors = {20.0f, 20.0f, 1.0f};
   return pass;
 }

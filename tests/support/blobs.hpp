@@ -8,6 +8,7 @@
 #include <utility>
 #include <vector>
 
+#include "volren/pass.hpp"
 #include "volren/volume.hpp"
 
 namespace volren::test {
@@ -35,6 +36,18 @@ inline Volume blob_volume(Dims d, std::uint32_t seed, int blobs, BlobShape shape
         }
   }
   return Volume::from_vector(d, std::move(v));
+}
+
+/// The blob tests' lit pass: emission e, absorption a, illumination table hg,
+/// one light above and in front of the box, a non-cubic voxel spacing.
+inline Pass lit_pass(const Volume& e, const Volume& a, const Volume& hg) {
+  Pass pass;
+  pass.emission = e;
+  pass.absorption = a;
+  pass.illumination = hg;
+  pass.lights = {{{0.0f, 5.0f, -5.0f}, {1.0f, 0.8f, 0.6f}}};
+  pass.element_size = {1.0f, 1.2f, 0.8f};
+  return pass;
 }
 
 }  // namespace volren::test
