@@ -17,7 +17,7 @@
 #include <vector>
 
 #include "core/ray.hpp"
-#include "prepare.hpp"
+#include "render/prepare.hpp"
 #include "volren/volren.hpp"
 
 #ifndef VOLREN_BUILD_TYPE

@@ -1,19 +1,27 @@
-# The volren library: core math, CPU backend, optional CUDA backend, file I/O.
+# The volren library, in layers that include only downward (docs/style.md):
+#   core/    the host/device kernel: integrator, samplers, rays, kernel parameters (headers only)
+#   model/   the host object model: volumes, camera, passes and masks, keyframes, SPEC §9 image
+#            operations, tables, the phantom, limits, errors
+#   render/  Renderer: validation, kernel parameters, occupancy grids, the backend interface;
+#            cpu/ and cuda/ are its backends
+#   io/      files: images, volumes, movies, scene files
+#   frames/  above one frame: animated and stereo frames, sequences into sinks
 add_library(volren STATIC
-  core/camera.cpp
-  core/error.cpp
-  core/illumination.cpp
-  core/image_ops.cpp
-  core/limits.cpp
-  core/mask.cpp
-  core/math.cpp
-  core/occupancy.cpp
-  core/phantom.cpp
-  core/volume.cpp
+  model/animation.cpp
+  model/camera.cpp
+  model/error.cpp
+  model/illumination.cpp
+  model/image_ops.cpp
+  model/limits.cpp
+  model/mask.cpp
+  model/math.cpp
+  model/phantom.cpp
+  model/volume.cpp
+  render/occupancy_grid.cpp
+  render/prepare.cpp
+  render/renderer.cpp
   cpu/cpu_backend.cpp
   cpu/thread_pool.cpp
-  renderer.cpp
-  prepare.cpp
   io/atomic_file.cpp
   io/npy.cpp
   io/png.cpp
@@ -25,6 +33,7 @@ add_library(volren STATIC
   io/nrrd.cpp
   io/nifti.cpp
   io/volume_sources.cpp
+  frames/stereo.cpp
 )
 add_library(volren::volren ALIAS volren)
 target_include_directories(volren
@@ -88,12 +97,11 @@ else()
   message(STATUS "volren: volume formats HDF5, TIFF, NRRD, NIfTI enabled")
 endif()
 
-# Stereo, animation and movies (docs/stereo.md, docs/animation.md). MP4 output needs libav
+# Movies (docs/animation.md). MP4 output needs libav
 # (libavcodec-dev, libavformat-dev, libavutil-dev, libswscale-dev; scripts/install-deps); without
 # it MovieWriter throws Error(unsupported) for .mp4, PNG sequences still work and the MP4 tests
 # skip. -DVOLREN_REQUIRE_MOVIES=ON makes a missing libav a configure error.
-target_sources(volren PRIVATE core/animation.cpp core/stereo.cpp io/movie.cpp
-  io/scene_animation.cpp)
+target_sources(volren PRIVATE io/movie.cpp io/scene_animation.cpp)
 option(VOLREN_REQUIRE_MOVIES "Fail configuration when libav (MP4 output) is missing" OFF)
 find_package(PkgConfig QUIET)
 if(PKG_CONFIG_FOUND)

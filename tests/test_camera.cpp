@@ -11,7 +11,7 @@
 #include <string>
 
 #include "core/ray.hpp"
-#include "prepare.hpp"
+#include "render/prepare.hpp"
 #include "volren/camera.hpp"
 #include "volren/error.hpp"
 

@@ -11,9 +11,9 @@
 
 #include "core/empty_space.hpp"
 #include "core/integrator.hpp"
-#include "core/occupancy.hpp"
+#include "render/occupancy_grid.hpp"
 #include "core/sampler.hpp"
-#include "prepare.hpp"
+#include "render/prepare.hpp"
 #include "support/blobs.hpp"
 #include "volren/illumination.hpp"
 

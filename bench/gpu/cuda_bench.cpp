@@ -31,9 +31,9 @@
 #include <utility>
 #include <vector>
 
-#include "backend.hpp"
+#include "render/backend.hpp"
 #include "cuda/cuda_backend.hpp"
-#include "prepare.hpp"
+#include "render/prepare.hpp"
 #include "volren/image_ops.hpp"
 #include "volren/volren.hpp"
 

@@ -4,16 +4,11 @@
 #include <optional>
 #include <vector>
 
+#include "volren/light.hpp"
 #include "volren/math.hpp"
 #include "volren/volume.hpp"
 
 namespace volren {
-
-/// A point light in world coordinates (x, y, z) with an RGB colour.
-struct Light {
-  Vec3 position;
-  Vec3 color{1.0f, 1.0f, 1.0f};
-};
 
 /// Scalar multipliers applied to samples of E, A and Rf [2.3.3].
 struct Factors {

@@ -11,6 +11,7 @@
 #include "volren/image.hpp"
 #include "volren/image_ops.hpp"
 #include "volren/io.hpp"
+#include "volren/light.hpp"
 #include "volren/limits.hpp"
 #include "volren/math.hpp"
 #include "volren/movie.hpp"

@@ -8,8 +8,8 @@
 #include <type_traits>
 
 #include "volren/config.hpp"
+#include "volren/light.hpp"
 #include "volren/math.hpp"
-#include "volren/pass.hpp"
 
 namespace volren::core {
 

@@ -4,10 +4,10 @@
 #include <map>
 #include <string>
 
-#include "backend.hpp"
+#include "render/backend.hpp"
 #include "core/empty_space.hpp"
 #include "core/integrator.hpp"
-#include "core/occupancy.hpp"
+#include "render/occupancy_grid.hpp"
 #include "core/sampler.hpp"
 #include "cpu/thread_pool.hpp"
 

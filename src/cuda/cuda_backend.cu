@@ -17,9 +17,9 @@
 #include <string>
 #include <vector>
 
-#include "backend.hpp"
+#include "render/backend.hpp"
 #include "core/integrator.hpp"
-#include "core/occupancy.hpp"
+#include "render/occupancy_grid.hpp"
 #include "core/ray.hpp"
 #include "cuda/cuda_backend.hpp"
 #include "cuda/cuda_check.hpp"

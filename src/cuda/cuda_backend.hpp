@@ -3,7 +3,7 @@
 // stream. Plain C++ (no CUDA headers), so g++-compiled programs can use it.
 #pragma once
 
-#include "backend.hpp"
+#include "render/backend.hpp"
 
 namespace volren::detail {
 

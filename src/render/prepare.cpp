@@ -1,5 +1,5 @@
 // Validation (SPEC §12) and reduction of the public scene to integrator parameters.
-#include "prepare.hpp"
+#include "render/prepare.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -1,5 +1,5 @@
 // Occupancy grid construction: one pass over the volume, then a one-cell dilation.
-#include "core/occupancy.hpp"
+#include "render/occupancy_grid.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -6,8 +6,8 @@
 #include <string>
 #include <utility>
 
-#include "backend.hpp"
-#include "prepare.hpp"
+#include "render/backend.hpp"
+#include "render/prepare.hpp"
 #include "volren/error.hpp"
 #include "volren/limits.hpp"
 

@@ -6,7 +6,7 @@
 #include <span>
 #include <string>
 
-#include "backend.hpp"
+#include "render/backend.hpp"
 #include "volren/camera.hpp"
 #include "volren/pass.hpp"
 #include "volren/renderer.hpp"
