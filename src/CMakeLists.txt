@@ -33,6 +33,8 @@ add_library(volren STATIC
   io/nrrd.cpp
   io/nifti.cpp
   io/volume_sources.cpp
+  frames/render_file.cpp
+  frames/sequence.cpp
   frames/stereo.cpp
 )
 add_library(volren::volren ALIAS volren)

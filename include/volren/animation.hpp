@@ -1,19 +1,15 @@
-// Animation and frame output: per-frame pass and camera values interpolated from keyframes, and
-// the post-processing (SPEC §9) that turns rendered frames into displayable images and movies.
+// Animation: per-frame pass and camera values interpolated from keyframes.
 //
-// Everything here is a pure function of its arguments (frame index -> Pass/Camera values; frame +
-// options -> pixels), so the interpolation is unit-testable without rendering. The scene-file
+// Everything here is a pure function of its arguments (frame index -> Pass/Camera values), so the
+// interpolation is unit-testable without rendering. The scene-file
 // keys that fill these structs are documented in docs/animation.md.
 #pragma once
 
 #include <cstddef>
-#include <limits>
-#include <optional>
 #include <span>
 #include <vector>
 
 #include "volren/camera.hpp"
-#include "volren/image.hpp"
 #include "volren/math.hpp"
 #include "volren/pass.hpp"
 
@@ -94,45 +90,5 @@ Mat3 interpolate(std::span<const Key<Mat3>> keys, double frame, const Mat3& fall
 std::vector<Pass> animate_passes(std::span<const Pass> base, const Animation& animation, int frame);
 /// The camera at `frame`: keyed rotation, distance and focal length, then rotate_per_frame.
 Camera animate_camera(const Camera& base, const Animation& animation, int frame);
-
-// --- Output post-processing (SPEC §9) ---
-
-enum class Normalization {
-  none,      ///< values as rendered (then clamped to [0, 1] by the writers)
-  image,     ///< each frame by its own min/max (SPEC §9 normalize image)
-  sequence,  ///< all frames by the min/max over all of them (SPEC §9 normalize sequence)
-};
-
-/// What turns rendered frames into display images: normalize, then x^gamma, then 1 - x. The
-/// paper's white-background movie is {sequence, 0.5, true}.
-struct OutputOptions {
-  Normalization normalize = Normalization::image;
-  double gamma = 1.0;  ///< finite, > 0; 0.5 is the paper's sqrt
-  bool complement = false;
-  /// Movie frame rate; unset = Animation::fps.
-  std::optional<double> fps;
-  /// Frames (0-based) of an animated scene also written as PNGs next to the movie.
-  std::vector<int> png_frames;
-};
-
-/// Min and max over R, G, B, extended frame by frame (the m, M of SPEC §9).
-struct ColorRange {
-  float min = std::numeric_limits<float>::infinity();
-  float max = -std::numeric_limits<float>::infinity();
-
-  /// Extends the range by R, G, B of `rgb` (interleaved triples or RGBA quadruples, by `stride`
-  /// 3 or 4). Throws Error(invalid_argument) naming `argument` on NaN or Inf.
-  void extend(std::span<const float> values, int stride, const char* argument = "image");
-  void extend(const Image& image, const char* argument = "image");
-  void merge(const ColorRange& other);
-};
-
-/// SPEC §9 normalization of R, G, B with a given range: m >= 0 ⇒ x / M, else (x - m) / (M - m);
-/// M == m (or an empty range) ⇒ zeros. Alpha unchanged.
-Image normalize_with_range(Image image, const ColorRange& range);
-
-/// normalize (with `range` for Normalization::sequence; the image's own range for image; none
-/// for none), then apply_gamma, then complement. Alpha unchanged; values are not clamped.
-Image finish_frame(Image frame, const OutputOptions& options, const ColorRange& range = {});
 
 }  // namespace volren

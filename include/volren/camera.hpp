@@ -26,4 +26,14 @@ struct Camera {
   void validate() const;
 };
 
+/// Off-axis stereo (SPEC §8): how the two eye images are combined.
+enum class StereoMode { anaglyph, side_by_side };
+
+/// A scene's "stereo": every image is an off-axis pair (docs/stereo.md).
+struct StereoOptions {
+  StereoMode mode = StereoMode::anaglyph;
+  /// c_total: the requested camera x-offset; each eye is offset by +-c_total/2.
+  float x_offset = 0.06f;
+};
+
 }  // namespace volren

@@ -28,10 +28,13 @@ class Error : public std::runtime_error {
 
   ErrorCategory category() const noexcept { return category_; }
   const std::string& argument() const noexcept { return argument_; }
+  /// what() without the "argument: " in front.
+  const std::string& rule() const noexcept { return rule_; }
 
  private:
   ErrorCategory category_;
   std::string argument_;
+  std::string rule_;
 };
 
 }  // namespace volren

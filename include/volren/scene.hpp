@@ -15,9 +15,9 @@
 
 #include "volren/animation.hpp"
 #include "volren/camera.hpp"
+#include "volren/image_ops.hpp"
 #include "volren/pass.hpp"
 #include "volren/renderer.hpp"
-#include "volren/stereo.hpp"
 #include "volren/volume.hpp"
 
 namespace volren {

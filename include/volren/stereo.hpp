@@ -10,14 +10,6 @@
 
 namespace volren {
 
-enum class StereoMode { anaglyph, side_by_side };
-
-struct StereoOptions {
-  StereoMode mode = StereoMode::anaglyph;
-  /// c_total: the requested camera x-offset; each eye is offset by +-c_total/2.
-  float x_offset = 0.06f;
-};
-
 /// delta = round(b*W / (2 f tan(phi/2))), phi = 2 atan(1/f), b = x_offset/2.
 int stereo_delta(float x_offset, float focal_length, int width);
 

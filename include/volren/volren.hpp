@@ -7,6 +7,7 @@
 #include "volren/config.hpp"
 #include "volren/error.hpp"
 #include "volren/formats.hpp"
+#include "volren/frames.hpp"
 #include "volren/illumination.hpp"
 #include "volren/image.hpp"
 #include "volren/image_ops.hpp"

@@ -1,4 +1,4 @@
-// Keyframe interpolation (frame index -> pass and camera values) and frame post-processing.
+// Keyframe interpolation: frame index -> pass and camera values.
 //
 // Rotations interpolate as unit quaternions in double precision: a matrix lerp would leave the
 // rotation group, and float quaternions raised to the 240th power drift visibly.
@@ -11,7 +11,6 @@
 #include <string>
 
 #include "volren/error.hpp"
-#include "volren/image_ops.hpp"
 
 namespace volren {
 
@@ -94,18 +93,6 @@ void require_finite(float v, const std::string& at) {
 
 void require_finite3(Vec3 v, const std::string& at) {
   if (!std::isfinite(v.x) || !std::isfinite(v.y) || !std::isfinite(v.z)) fail(at, "must be finite");
-}
-
-void apply_range(std::span<float> values, int stride, const ColorRange& range) {
-  const bool degenerate = !(range.max > range.min);
-  const double offset = range.min >= 0.0f ? 0.0 : static_cast<double>(range.min);
-  const double scale = degenerate ? 0.0 : 1.0 / (static_cast<double>(range.max) - offset);
-  for (std::size_t i = 0; i < values.size(); i += static_cast<std::size_t>(stride)) {
-    for (std::size_t c = 0; c < 3; ++c) {
-      float& v = values[i + c];
-      v = degenerate ? 0.0f : static_cast<float>((static_cast<double>(v) - offset) * scale);
-    }
-  }
 }
 
 }  // namespace
@@ -296,62 +283,6 @@ Camera animate_camera(const Camera& base, const Animation& animation, int frame)
                              axis_angle(0, 0, 1, r.z));
   c.rotation = matrix_from_quat(multiply(keyed, power(step, f)));
   return c;
-}
-
-void ColorRange::extend(std::span<const float> values, int stride, const char* argument) {
-  if (stride != 3 && stride != 4) fail("stride", "must be 3 or 4, got " + std::to_string(stride));
-  std::size_t nonfinite = 0;
-  for (std::size_t i = 0; i + 2 < values.size(); i += static_cast<std::size_t>(stride)) {
-    for (std::size_t c = 0; c < 3; ++c) {
-      const float v = values[i + c];
-      if (!std::isfinite(v)) {
-        ++nonfinite;
-        continue;
-      }
-      min = std::min(min, v);
-      max = std::max(max, v);
-    }
-  }
-  if (nonfinite > 0) {
-    fail(argument, std::to_string(nonfinite) +
-                       " colour values are NaN or Inf; normalization needs finite values");
-  }
-}
-
-void ColorRange::extend(const Image& image, const char* argument) {
-  validate_image(image, argument);
-  extend(image.rgba, 4, argument);
-}
-
-void ColorRange::merge(const ColorRange& other) {
-  min = std::min(min, other.min);
-  max = std::max(max, other.max);
-}
-
-Image normalize_with_range(Image image, const ColorRange& range) {
-  validate_image(image);
-  apply_range(image.rgba, 4, range);
-  return image;
-}
-
-Image finish_frame(Image frame, const OutputOptions& options, const ColorRange& range) {
-  validate_image(frame, "frame");
-  switch (options.normalize) {
-    case Normalization::none:
-      break;
-    case Normalization::image:
-      frame = normalize_image(std::move(frame));
-      break;
-    case Normalization::sequence:
-      if (range.min > range.max) {
-        fail("range", "sequence normalization needs the range over all frames; it is empty");
-      }
-      frame = normalize_with_range(std::move(frame), range);
-      break;
-  }
-  if (options.gamma != 1.0) frame = apply_gamma(std::move(frame), options.gamma);
-  if (options.complement) frame = complement(std::move(frame));
-  return frame;
 }
 
 }  // namespace volren

@@ -19,6 +19,7 @@ const char* to_string(ErrorCategory category) noexcept {
 Error::Error(ErrorCategory category, std::string argument, const std::string& rule)
     : std::runtime_error(argument.empty() ? rule : argument + ": " + rule),
       category_(category),
-      argument_(std::move(argument)) {}
+      argument_(std::move(argument)),
+      rule_(rule) {}
 
 }  // namespace volren

@@ -1,6 +1,8 @@
-// SPEC §9 image utilities (see include/volren/image_ops.hpp for why alpha is left alone).
+// SPEC §9 image utilities and frame finishing (see include/volren/image_ops.hpp for why alpha is
+// left alone).
 #include "volren/image_ops.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstddef>
 #include <limits>
@@ -12,43 +14,55 @@ namespace volren {
 
 namespace {
 
-struct Range {
-  float min = std::numeric_limits<float>::infinity();
-  float max = -std::numeric_limits<float>::infinity();
-};
-
-// Min and max over R, G, B. Non-finite colours are rejected: one Inf would turn the whole
-// normalized image into zeros or NaN.
-void extend_range(const Image& image, const std::string& argument, Range& range) {
+// Non-finite colours are rejected: one Inf would turn the whole normalized image into zeros or
+// NaN.
+template <class T>
+void extend_range(std::span<const T> values, int channels, const char* argument,
+                  ColorRange& range) {
+  if (channels != 1 && channels != 3 && channels != 4) {
+    throw Error(ErrorCategory::invalid_argument, "channels",
+                "must be 1, 3 or 4, got " + std::to_string(channels));
+  }
+  const std::size_t group = static_cast<std::size_t>(channels);
+  const std::size_t colours = std::min<std::size_t>(group, 3);
   std::size_t nonfinite = 0;
-  for (std::size_t i = 0; i < image.rgba.size(); i += 4) {
-    for (std::size_t c = 0; c < 3; ++c) {
-      const float v = image.rgba[i + c];
+  for (std::size_t i = 0; i + colours <= values.size(); i += group) {
+    for (std::size_t c = 0; c < colours; ++c) {
+      const T v = values[i + c];
       if (!std::isfinite(v)) {
         ++nonfinite;
         continue;
       }
-      if (v < range.min) range.min = v;
-      if (v > range.max) range.max = v;
+      // A double beyond the float range still orders correctly once rounded to +-max.
+      const float f = static_cast<float>(
+          std::clamp<T>(v, -std::numeric_limits<float>::max(), std::numeric_limits<float>::max()));
+      if (f < range.min) range.min = f;
+      if (f > range.max) range.max = f;
     }
   }
   if (nonfinite > 0) {
     throw Error(ErrorCategory::invalid_argument, argument,
                 std::to_string(nonfinite) +
-                    " colour values are NaN or Inf; normalization needs "
-                    "finite values");
+                    " colour values are NaN or Inf; normalization needs finite values");
   }
 }
 
-void apply_range(Image& image, const Range& range) {
+template <class T>
+void apply_range_to(std::span<T> values, int channels, const ColorRange& range) {
+  if (channels != 1 && channels != 3 && channels != 4) {
+    throw Error(ErrorCategory::invalid_argument, "channels",
+                "must be 1, 3 or 4, got " + std::to_string(channels));
+  }
   // An empty range (no pixels, or M == m) maps everything to 0 rather than dividing by 0.
   const bool degenerate = !(range.max > range.min);
   const double offset = range.min >= 0.0f ? 0.0 : static_cast<double>(range.min);
   const double scale = degenerate ? 0.0 : 1.0 / (static_cast<double>(range.max) - offset);
-  for (std::size_t i = 0; i < image.rgba.size(); i += 4) {
-    for (std::size_t c = 0; c < 3; ++c) {
-      float& v = image.rgba[i + c];
-      v = degenerate ? 0.0f : static_cast<float>((static_cast<double>(v) - offset) * scale);
+  const std::size_t group = static_cast<std::size_t>(channels);
+  const std::size_t colours = std::min<std::size_t>(group, 3);
+  for (std::size_t i = 0; i + colours <= values.size(); i += group) {
+    for (std::size_t c = 0; c < colours; ++c) {
+      T& v = values[i + c];
+      v = degenerate ? T(0) : static_cast<T>((static_cast<double>(v) - offset) * scale);
     }
   }
 }
@@ -79,23 +93,53 @@ void validate_image(const Image& image, const char* argument) {
   }
 }
 
+void ColorRange::extend(std::span<const float> values, int channels, const char* argument) {
+  extend_range(values, channels, argument, *this);
+}
+
+void ColorRange::extend(std::span<const double> values, int channels, const char* argument) {
+  extend_range(values, channels, argument, *this);
+}
+
+void ColorRange::extend(const Image& image, const char* argument) {
+  validate_image(image, argument);
+  extend(std::span<const float>(image.rgba), 4, argument);
+}
+
+void ColorRange::merge(const ColorRange& other) {
+  min = std::min(min, other.min);
+  max = std::max(max, other.max);
+}
+
+void apply_range(std::span<float> values, int channels, const ColorRange& range) {
+  apply_range_to(values, channels, range);
+}
+
+void apply_range(std::span<double> values, int channels, const ColorRange& range) {
+  apply_range_to(values, channels, range);
+}
+
 Image normalize_image(Image image) {
-  validate_image(image);
-  Range range;
-  extend_range(image, "image", range);
-  apply_range(image, range);
+  ColorRange range;
+  range.extend(image, "image");
+  apply_range(image.rgba, 4, range);
   return image;
 }
 
 std::vector<Image> normalize_sequence(std::vector<Image> frames) {
-  Range range;
+  ColorRange range;
   for (std::size_t f = 0; f < frames.size(); ++f) {
     const std::string argument = "frames[" + std::to_string(f) + "]";
-    validate_image(frames[f], argument.c_str());
-    extend_range(frames[f], argument, range);
+    range.extend(frames[f], argument.c_str());
   }
-  for (Image& frame : frames) apply_range(frame, range);
+  for (Image& frame : frames) apply_range(frame.rgba, 4, range);
   return frames;
+}
+
+Image normalize_with_range(Image image, const ColorRange& range) {
+  validate_image(image);
+  apply_range(image.rgba, 4, range);
+  return image;
 }
 
 Image complement(Image image) {
@@ -161,6 +205,27 @@ Image add_images(std::span<const Image> images) {
     for (std::size_t k = 0; k < sum.rgba.size(); ++k) sum.rgba[k] += images[i].rgba[k];
   }
   return sum;
+}
+
+Image finish_frame(Image frame, const OutputOptions& options, const ColorRange& range) {
+  validate_image(frame, "frame");
+  switch (options.normalize) {
+    case Normalization::none:
+      break;
+    case Normalization::image:
+      frame = normalize_image(std::move(frame));
+      break;
+    case Normalization::sequence:
+      if (range.empty()) {
+        throw Error(ErrorCategory::invalid_argument, "range",
+                    "sequence normalization needs the range over all frames; it is empty");
+      }
+      frame = normalize_with_range(std::move(frame), range);
+      break;
+  }
+  if (options.gamma != 1.0) frame = apply_gamma(std::move(frame), options.gamma);
+  if (options.complement) frame = complement(std::move(frame));
+  return frame;
 }
 
 }  // namespace volren
