@@ -1,4 +1,4 @@
-// The bad-input battery (issue 6): one table of SPEC §12 rules and reader errors, each fed
+// The bad-input battery: one table of SPEC §12 rules and reader errors, each fed
 // through every front end that exists --
 //   * the C++ API (the call that breaks the rule),
 //   * scene files: load_scene + Renderer::render, the path the CLI takes,

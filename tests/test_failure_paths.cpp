@@ -1,4 +1,4 @@
-// Failure paths of every output writer (issue 6): a write that fails part-way -- here because
+// Failure paths of every output writer: a write that fails part-way -- here because
 // the file size limit (RLIMIT_FSIZE, what `ulimit -f` sets; a full disk behaves the same for
 // the writer) is hit -- throws Error(io) naming the target, leaves an existing file at the
 // target untouched and leaves no temporary behind. The CLI reports it with exit code 2.

@@ -1,4 +1,4 @@
-// Resource limits (issue 6): sizes are checked before anything is allocated, so an absurd or
+// Resource limits: sizes are checked before anything is allocated, so an absurd or
 // corrupt size is a clear volren::Error -- never std::bad_alloc, an allocator abort under
 // AddressSanitizer, or a heap overflow from a wrapped size computation.
 #include <gtest/gtest.h>

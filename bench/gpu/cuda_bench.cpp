@@ -70,7 +70,7 @@ struct Options {
   int cpu_frames = 3;
   int movie_frames = 240;
   bool quick = false;
-  float floor = 0.0f;  ///< raise every anatomy voxel to at least this (issue 7's background floor)
+  float floor = 0.0f;  ///< raise every anatomy voxel to at least this (a background floor)
   bool big = false;    ///< only the 2048x2048x1024 uint16 memory check
   bool movie = true;   ///< time the whole two-channel movie
 };
@@ -363,7 +363,7 @@ Pass spec13_pass(const Volume& v, const Volume& hg, volren::Vec3 element_size, v
   return p;
 }
 
-/// Issue 7's memory rule: the default mode must fit a 2048x2048x1024 uint16
+/// The memory check: the default mode must fit a 2048x2048x1024 uint16
 /// volume (8.6 GB) on an 80 GB card. Renders three frames of a soft ball of
 /// that size (E = A, on-the-fly gradient, the SPEC §13 settings otherwise) at
 /// 800x500 and reports the device memory the renderer holds.
