@@ -2,7 +2,7 @@
 // 800x500x500 float, 800x500 image): per-frame times for unchanged volumes and
 // for the fade with sub-box or full re-uploads, full-volume upload pageable vs
 // pinned, the whole two-channel movie, and the CPU backend as baseline.
-// Results are recorded in bench/RESULTS.md ("CUDA backend").
+// Results are recorded in bench/RESULTS.md and bench/history.md.
 //
 // Per-frame GPU times come from CUDA events the backend records on its stream
 // (detail::cuda_frame_timings): upload (volumes and lights; it includes the
