@@ -21,19 +21,13 @@
 #include <cstdint>
 #include <type_traits>
 
+#include "core/occupancy.hpp"
 #include "core/ray.hpp"
 #include "core/sampler.hpp"
 
 namespace volren::core {
 
 constexpr int kCellVoxels = 4;
-
-/// Cell codes of OccupancyGrid::occupied.
-constexpr std::uint8_t kEmptyCell = 0;     ///< no fetch in the cell can see a non-zero voxel
-constexpr std::uint8_t kOccupiedCell = 1;  ///< it may
-/// Every voxel of the cell and of the cells around it (one cell each way) has
-/// the same non-zero, finite value, OccupancyGrid::uniform[cell].
-constexpr std::uint8_t kUniformCell = 2;
 
 /// Non-owning view of an occupancy grid: occupied[cx + mx*(cy + my*cz)] is the
 /// cell's code (kEmptyCell, kOccupiedCell, kUniformCell).
@@ -62,7 +56,7 @@ VOLREN_HD_INLINE int first_sample_at_or_after(float t, float t0, float dt, int c
 struct UniformRunState {
   UniformEmission emission = UniformEmission::off;
   float emission_constant = 0.0f;  ///< E's value when emission == constant
-  int run_end = -1;   ///< see SkipCells; <= k when next() returned no run
+  int run_end = -1;                ///< see SkipCells; <= k when next() returned no run
   float run_a = 0.0f;
   float run_e = 0.0f;
 };
@@ -80,7 +74,7 @@ struct NoUniformRuns {};
 template <bool kUniformRuns>
 struct SkipCells {
   OccupancyGrid grid;
-  Vec3 box_half;  ///< b of the pass
+  Vec3 box_half;                 ///< b of the pass
   float occupied_until = -1.0f;  ///< samples with t < this lie in a known occupied cell
   using RunState = std::conditional_t<kUniformRuns, UniformRunState, NoUniformRuns>;
   RunState runs{};
@@ -96,7 +90,8 @@ struct SkipCells {
       const int m[3] = {grid.mx, grid.my, grid.mz};
       for (int axis = 0; axis < 3; ++axis) {
         float f = q[axis] * grid.cells_per_q[axis];
-        f = f < 0.0f ? 0.0f : (f > static_cast<float>(m[axis] - 1) ? static_cast<float>(m[axis] - 1) : f);
+        f = f < 0.0f ? 0.0f
+                     : (f > static_cast<float>(m[axis] - 1) ? static_cast<float>(m[axis] - 1) : f);
         c[axis] = floor_to_int(f);
       }
       // Leave the cell: the smallest t at which the ray crosses one of its far
@@ -128,13 +123,15 @@ struct SkipCells {
       // grid's dilation, and for uniform cells the ring of cells around it,
       // absorbs).
       bool run = false;
-      if constexpr (kUniformRuns) run = code == kUniformCell && runs.emission != UniformEmission::off;
+      if constexpr (kUniformRuns)
+        run = code == kUniformCell && runs.emission != UniformEmission::off;
       if (code != kEmptyCell && !run) {
         occupied_until = t_exit;  // no lookup needed for the samples before t_exit
         return k;
       }
-      const int k_exit = t_exit >= 3.402823466e+38f ? count  // the rest of the ray stays here
-                                                    : first_sample_at_or_after(t_exit, t0, dt, count);
+      const int k_exit = t_exit >= 3.402823466e+38f
+                             ? count  // the rest of the ray stays here
+                             : first_sample_at_or_after(t_exit, t0, dt, count);
       if constexpr (kUniformRuns) {
         if (run) {
 #if defined(__CUDA_ARCH__)
@@ -142,8 +139,8 @@ struct SkipCells {
 #else
           runs.run_a = grid.uniform[cell];
 #endif
-          runs.run_e =
-              runs.emission == UniformEmission::from_absorption ? runs.run_a : runs.emission_constant;
+          runs.run_e = runs.emission == UniformEmission::from_absorption ? runs.run_a
+                                                                         : runs.emission_constant;
           runs.run_end = k_exit > k ? k_exit : k + 1;
           occupied_until = -1.0f;  // the run is consumed whole: look the next sample up
           return k;

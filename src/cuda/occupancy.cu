@@ -1,9 +1,9 @@
 // GPU construction of the occupancy grid; see occupancy.cuh.
-#include "cuda/occupancy.cuh"
-
 #include <string>
 
+#include "core/occupancy.hpp"
 #include "cuda/cuda_check.hpp"
+#include "cuda/occupancy.cuh"
 #include "volren/error.hpp"
 
 namespace volren::cuda {
@@ -12,80 +12,80 @@ namespace {
 // Cells are larger than the host's (DeviceOccupancy::kCellVoxels). Any cell
 // size is exact: the iterator reads it from OccupancyGrid::cells_per_q.
 constexpr int kCell = DeviceOccupancy::kCellVoxels;
-constexpr int kDilation = 2;  // voxels; as core::build_occupancy
-constexpr int kSub = kCell / kDilation;
-static_assert(kCell % kDilation == 0);
+constexpr int kSub = kCell / core::kDilation;
 
-/// One thread per sub-cell of kDilation^3 voxels: is any voxel non-zero?
+/// Voxel (i, j, k) of the volume as sampled, through a point-filtered texture.
+struct TextureVoxels {
+  cudaTextureObject_t texture;
+  __device__ float operator()(int i, int j, int k) const {
+    return tex3D<float>(texture, i + 0.5f, j + 0.5f, k + 0.5f);
+  }
+};
+
+/// Element (x, y, z) of a per-cell (or per-sub-cell) buffer of an mx * my * ... grid.
+template <class T>
+struct GridAt {
+  const T* data;
+  int mx, my;
+  __device__ T operator()(int x, int y, int z) const {
+    return data[x + static_cast<std::size_t>(mx) * (y + static_cast<std::size_t>(my) * z)];
+  }
+};
+
+/// One thread per sub-cell: core::sub_cell_occupied.
 __global__ void mark_sub_cells(cudaTextureObject_t voxels, int nx, int ny, int nz, int sx, int sy,
                                int sz, std::uint8_t* sub) {
   const int x = static_cast<int>(blockIdx.x * blockDim.x + threadIdx.x);
   const int y = static_cast<int>(blockIdx.y * blockDim.y + threadIdx.y);
   const int z = static_cast<int>(blockIdx.z);
   if (x >= sx || y >= sy || z >= sz) return;
-  bool any = false;
-  for (int k = z * kDilation; k < min((z + 1) * kDilation, nz); ++k)
-    for (int j = y * kDilation; j < min((y + 1) * kDilation, ny); ++j)
-      for (int i = x * kDilation; i < min((x + 1) * kDilation, nx); ++i)
-        any |= tex3D<float>(voxels, i + 0.5f, j + 0.5f, k + 0.5f) != 0.0f;
-  sub[x + static_cast<std::size_t>(sx) * (y + static_cast<std::size_t>(sy) * z)] = any;
+  sub[x + static_cast<std::size_t>(sx) * (y + static_cast<std::size_t>(sy) * z)] =
+      core::sub_cell_occupied(TextureVoxels{voxels}, x, y, z, nx, ny, nz);
 }
 
-/// One thread per cell: any flagged sub-cell in the cell or one sub-cell around it.
+/// One thread per cell: core::cell_occupied, the dilation.
 __global__ void dilate_cells(const std::uint8_t* sub, int sx, int sy, int sz, int mx, int my,
                              int mz, std::uint8_t* cells) {
   const int cx = static_cast<int>(blockIdx.x * blockDim.x + threadIdx.x);
   const int cy = static_cast<int>(blockIdx.y * blockDim.y + threadIdx.y);
   const int cz = static_cast<int>(blockIdx.z);
   if (cx >= mx || cy >= my || cz >= mz) return;
-  std::uint8_t any = 0;
-  for (int z = max(cz * kSub - 1, 0); z <= min((cz + 1) * kSub, sz - 1); ++z)
-    for (int y = max(cy * kSub - 1, 0); y <= min((cy + 1) * kSub, sy - 1); ++y)
-      for (int x = max(cx * kSub - 1, 0); x <= min((cx + 1) * kSub, sx - 1); ++x)
-        any |= sub[x + static_cast<std::size_t>(sx) * (y + static_cast<std::size_t>(sy) * z)];
-  cells[cx + static_cast<std::size_t>(mx) * (cy + static_cast<std::size_t>(my) * cz)] = any;
+  const bool occupied =
+      core::cell_occupied<kCell>(GridAt<std::uint8_t>{sub, sx, sy}, cx, cy, cz, sx, sy, sz);
+  cells[cx + static_cast<std::size_t>(mx) * (cy + static_cast<std::size_t>(my) * cz)] =
+      occupied ? core::kOccupiedCell : core::kEmptyCell;
 }
 
-/// One block per cell: do all its voxels hold the value of its first one,
-/// and is that finite? (A NaN voxel compares unequal, so it is never.)
+/// One block per cell, one lane of core::block_matches_first per thread: core::constant_cell.
 __global__ void constant_cells(cudaTextureObject_t voxels, int nx, int ny, int nz, int mx, int my,
                                std::uint8_t* constant, float* value) {
   const int cell = static_cast<int>(blockIdx.x);
   const int cx = cell % mx, cy = (cell / mx) % my, cz = cell / (mx * my);
-  const int x0 = cx * kCell, y0 = cy * kCell, z0 = cz * kCell;
-  const int sx = min(kCell, nx - x0), sy = min(kCell, ny - y0), sz = min(kCell, nz - z0);
-  const float first = tex3D<float>(voxels, x0 + 0.5f, y0 + 0.5f, z0 + 0.5f);
-  bool same = isfinite(first);
-  for (int v = static_cast<int>(threadIdx.x); v < sx * sy * sz && same; v += blockDim.x) {
-    const int i = v % sx, j = (v / sx) % sy, k = v / (sx * sy);
-    same = tex3D<float>(voxels, x0 + i + 0.5f, y0 + j + 0.5f, z0 + k + 0.5f) == first;
-  }
-  same = __syncthreads_and(same) != 0;
+  const core::VoxelBlock b = core::voxel_block(cx, cy, cz, kCell, nx, ny, nz);
+  const TextureVoxels voxel{voxels};
+  const bool lane_matches = core::block_matches_first(voxel, b, static_cast<int>(threadIdx.x),
+                                                      static_cast<int>(blockDim.x));
+  const bool matches = __syncthreads_and(lane_matches) != 0;
   if (threadIdx.x == 0) {
-    constant[cell] = same;
+    const float first = voxel(b.x0, b.y0, b.z0);
+    constant[cell] = core::constant_cell(matches, first);
     value[cell] = first;
   }
 }
 
-/// One thread per cell: kUniformCell where the cell and every cell around it
-/// (one each way, within the grid) are constant with one positive value.
-__global__ void mark_uniform_cells(const std::uint8_t* constant, const float* value, int mx,
-                                   int my, int mz, std::uint8_t* cells, float* uniform) {
+/// One thread per cell: core::cell_uniform, the uniform-cell ring.
+__global__ void mark_uniform_cells(const std::uint8_t* constant, const float* value, int mx, int my,
+                                   int mz, std::uint8_t* cells, float* uniform) {
   const int cx = static_cast<int>(blockIdx.x * blockDim.x + threadIdx.x);
   const int cy = static_cast<int>(blockIdx.y * blockDim.y + threadIdx.y);
   const int cz = static_cast<int>(blockIdx.z);
   if (cx >= mx || cy >= my || cz >= mz) return;
-  const std::size_t c = cx + static_cast<std::size_t>(mx) * (cy + static_cast<std::size_t>(my) * cz);
-  const float v = value[c];
-  bool same = constant[c] && v > 0.0f;
-  for (int z = max(cz - 1, 0); z <= min(cz + 1, mz - 1) && same; ++z)
-    for (int y = max(cy - 1, 0); y <= min(cy + 1, my - 1) && same; ++y)
-      for (int x = max(cx - 1, 0); x <= min(cx + 1, mx - 1) && same; ++x) {
-        const std::size_t o = x + static_cast<std::size_t>(mx) * (y + static_cast<std::size_t>(my) * z);
-        same = constant[o] && value[o] == v;
-      }
+  const std::size_t c =
+      cx + static_cast<std::size_t>(mx) * (cy + static_cast<std::size_t>(my) * cz);
+  const bool same = core::cell_uniform(GridAt<std::uint8_t>{constant, mx, my},
+                                       GridAt<float>{value, mx, my}, cx, cy, cz, mx, my, mz);
   if (same) cells[c] = core::kUniformCell;
-  uniform[c] = same ? v : 0.0f;
+  uniform[c] = same ? value[c] : 0.0f;
 }
 
 int cells_along(std::size_t n) { return static_cast<int>((n + kCell - 1) / kCell); }
@@ -136,7 +136,7 @@ void DeviceOccupancy::build(std::uint64_t id, std::uint64_t version, cudaArray_t
     res.res.array.array = array;
     cudaTextureDesc tex{};
     tex.addressMode[0] = tex.addressMode[1] = tex.addressMode[2] = cudaAddressModeClamp;
-    tex.filterMode = cudaFilterModePoint;  // exact voxel values, no weights
+    tex.filterMode = cudaFilterModePoint;        // exact voxel values, no weights
     tex.readMode = cudaReadModeNormalizedFloat;  // ignored for float; 0 stays 0 for uint
     tex.normalizedCoords = 0;
     cudaChannelFormatDesc fmt{};
@@ -178,8 +178,7 @@ core::OccupancyGrid DeviceOccupancy::grid() const {
   g.mx = mx_;
   g.my = my_;
   g.mz = mz_;
-  g.cells_per_q = {static_cast<float>(dims_.x) / kCell,
-                   static_cast<float>(dims_.y) / kCell,
+  g.cells_per_q = {static_cast<float>(dims_.x) / kCell, static_cast<float>(dims_.y) / kCell,
                    static_cast<float>(dims_.z) / kCell};
   return g;
 }

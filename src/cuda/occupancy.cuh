@@ -1,13 +1,13 @@
 // The empty-space occupancy grid (core/empty_space.hpp) built on the GPU.
 //
 // For each absorption volume the backend keeps a grid of kCellVoxels^3 cells
-// marking where any voxel within kDilation voxels is non-zero -- the same
-// grid, cell for cell, as core::build_occupancy on the host. It is built from
-// the resident cudaArray by two kernels (sub-cell flags, then dilation into
-// cells) whenever the volume's version changes, and read by the integrator's
-// SkipEmptySpace iterator. The skip is exact: skipped samples have a == 0.
-// Two more kernels mark the uniform cells (one non-zero value over the cell
-// and its neighbours), as core::build_occupancy does on the host.
+// marking where any voxel within core::kDilation voxels is non-zero. It is
+// built from the resident cudaArray by two kernels (sub-cell flags, then the
+// dilation into cells) whenever the volume's version changes, and read by the
+// integrator's SkipEmptySpace iterator. The skip is exact: skipped samples
+// have a == 0. Two more kernels mark the uniform cells (one non-zero value
+// over the cell and its neighbours). Each kernel evaluates one rule of
+// core/occupancy.hpp per sub-cell or cell, the rules the host builder uses.
 #pragma once
 
 #include <cuda_runtime.h>

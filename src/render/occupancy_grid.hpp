@@ -1,4 +1,5 @@
-// Host-side construction of the empty-space occupancy grid (see empty_space.hpp).
+// Host-side construction of the empty-space occupancy grid (see empty_space.hpp; the rules it
+// evaluates are core/occupancy.hpp's).
 #pragma once
 
 #include <cstdint>
@@ -21,9 +22,7 @@ struct OccupancyData {
   std::uint64_t volume_id = 0;
   std::uint64_t volume_version = 0;
 
-  OccupancyGrid view() const {
-    return {occupied.data(), uniform.data(), mx, my, mz, cells_per_q};
-  }
+  OccupancyGrid view() const { return {occupied.data(), uniform.data(), mx, my, mz, cells_per_q}; }
 };
 
 /// Builds the grid of `volume` (absorption), uniform cells included.
