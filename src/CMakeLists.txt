@@ -17,6 +17,7 @@ add_library(volren STATIC
   model/math.cpp
   model/phantom.cpp
   model/volume.cpp
+  model/volume_ops.cpp
   render/occupancy_grid.cpp
   render/prepare.cpp
   render/renderer.cpp

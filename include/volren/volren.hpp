@@ -21,3 +21,4 @@
 #include "volren/scene.hpp"
 #include "volren/stereo.hpp"
 #include "volren/volume.hpp"
+#include "volren/volume_ops.hpp"
