@@ -56,6 +56,7 @@
 #include "volren/scene.hpp"
 #include "volren/stereo.hpp"
 #include "volren/volume.hpp"
+#include "volren/volume_ops.hpp"
 
 namespace {
 
@@ -739,88 +740,12 @@ void cmd_render_scene(const Call& c) {
   c.plhs[0] = out;
 }
 
-// Samples of any supported volume array as float (uint8 / uint16 as their integer values).
-template <class T>
-void copy_as_float(const mxArray* a, std::vector<float>& out) {
-  const T* p = static_cast<const T*>(mxGetData(a));
-  for (std::size_t i = 0; i < out.size(); ++i) out[i] = static_cast<float>(p[i]);
-}
-
-std::vector<float> floats_of(const mxArray* a, const std::string& name) {
-  if (!is_real_array(a)) invalid(name, "must be a real numeric array, got " + class_of(a));
-  std::vector<float> out(mxGetNumberOfElements(a));
-  switch (mxGetClassID(a)) {
-    case mxSINGLE_CLASS:
-      copy_as_float<float>(a, out);
-      break;
-    case mxUINT8_CLASS:
-      copy_as_float<std::uint8_t>(a, out);
-      break;
-    case mxUINT16_CLASS:
-      copy_as_float<std::uint16_t>(a, out);
-      break;
-    default:
-      invalid(name, "must be single, uint8 or uint16, got " + class_of(a));
-  }
-  return out;
-}
-
-// Linear resampling of one axis: cell-centred, clamp-to-edge (SPEC §2), so that resizing and
-// the renderer's sampling agree on where voxel centres are.
-struct AxisWeights {
-  std::vector<std::size_t> i0, i1;
-  std::vector<double> w;
-};
-
-AxisWeights axis_weights(std::size_t n_in, std::size_t n_out) {
-  AxisWeights a;
-  a.i0.resize(n_out);
-  a.i1.resize(n_out);
-  a.w.resize(n_out);
-  for (std::size_t i = 0; i < n_out; ++i) {
-    const double g =
-        (static_cast<double>(i) + 0.5) * static_cast<double>(n_in) / static_cast<double>(n_out) -
-        0.5;
-    const double f = std::floor(g);
-    const long lo = static_cast<long>(f);
-    const long last = static_cast<long>(n_in) - 1;
-    a.i0[i] = static_cast<std::size_t>(std::clamp(lo, 0L, last));
-    a.i1[i] = static_cast<std::size_t>(std::clamp(lo + 1, 0L, last));
-    a.w[i] = g - f;
-  }
-  return a;
-}
-
-// Resamples `in` (dims n, x fastest) along axis `axis` to `m` samples.
-std::vector<double> resample_axis(const std::vector<double>& in, volren::Dims n, int axis,
-                                  std::size_t m) {
-  volren::Dims out_dims = n;
-  const std::size_t len = axis == 0 ? n.x : (axis == 1 ? n.y : n.z);
-  (axis == 0 ? out_dims.x : (axis == 1 ? out_dims.y : out_dims.z)) = m;
-  const AxisWeights aw = axis_weights(len, m);
-  std::vector<double> out(out_dims.count());
-  const std::size_t stride = axis == 0 ? 1 : (axis == 1 ? n.x : n.x * n.y);
-  const std::size_t out_stride = axis == 0 ? 1 : (axis == 1 ? out_dims.x : out_dims.x * out_dims.y);
-  const std::size_t inner = stride;                      // elements below the axis
-  const std::size_t outer = n.count() / (len * stride);  // elements above it
-  for (std::size_t o = 0; o < outer; ++o) {
-    for (std::size_t i = 0; i < m; ++i) {
-      const double w = aw.w[i];
-      const double* a = in.data() + o * len * stride + aw.i0[i] * stride;
-      const double* b = in.data() + o * len * stride + aw.i1[i] * stride;
-      double* dst = out.data() + o * m * out_stride + i * out_stride;
-      for (std::size_t k = 0; k < inner; ++k) dst[k] = (1.0 - w) * a[k] + w * b[k];
-    }
-  }
-  return out;
-}
-
-// volren_mex('resize', data, [nx ny nz]) -> resized array of data's class (integers rounded).
+// volren_mex('resize', data, [nx ny nz]) -> the array resampled to nx x ny x nz, of data's class
+// (volren::resize: cell-centred linear, clamp to edge; integers rounded).
 void cmd_resize(const Call& c) {
   c.inputs(2);
   c.outputs(1);
-  const mxArray* data = c.at(0, "data");
-  const volren::Dims n = volume_dims(data, "Data");
+  const volren::Volume v = borrow_array(c.at(0, "data"), "Data");
   const std::vector<double> size = finite_values(c.at(1, "newsize"), "newsize", 3);
   volren::Dims m;
   std::size_t* md[3] = {&m.x, &m.y, &m.z};
@@ -830,82 +755,19 @@ void cmd_resize(const Call& c) {
     }
     *md[i] = static_cast<std::size_t>(size[i]);
   }
-  // The passes hold double copies: the largest is the input or an intermediate stage.
-  const volren::Dims after_x{m.x, n.y, n.z};
-  const volren::Dims after_y{m.x, m.y, n.z};
-  const std::size_t largest = std::max({n.count(), after_x.count(), after_y.count(), m.count()});
-  volren::check_host_allocation(largest, 2 * sizeof(double) + sizeof(float), "newsize");
-  const std::vector<float> src = floats_of(data, "Data");
-  std::vector<double> v(src.begin(), src.end());
-  volren::Dims cur = n;
-  v = resample_axis(v, cur, 0, m.x);
-  cur.x = m.x;
-  v = resample_axis(v, cur, 1, m.y);
-  cur.y = m.y;
-  v = resample_axis(v, cur, 2, m.z);
-  const mwSize dims[3] = {mw(m.x), mw(m.y), mw(m.z)};
-  const mxClassID cls = mxGetClassID(data);
-  mxArray* out = numeric_array(dims, cls);
-  if (cls == mxSINGLE_CLASS) {
-    float* o = static_cast<float*>(mxGetData(out));
-    for (std::size_t i = 0; i < v.size(); ++i) o[i] = static_cast<float>(v[i]);
-  } else if (cls == mxUINT16_CLASS) {
-    auto* o = static_cast<std::uint16_t*>(mxGetData(out));
-    for (std::size_t i = 0; i < v.size(); ++i) {
-      o[i] = static_cast<std::uint16_t>(std::clamp(std::round(v[i]), 0.0, 65535.0));
-    }
-  } else {
-    auto* o = static_cast<std::uint8_t*>(mxGetData(out));
-    for (std::size_t i = 0; i < v.size(); ++i) {
-      o[i] = static_cast<std::uint8_t>(std::clamp(std::round(v[i]), 0.0, 255.0));
-    }
-  }
-  c.plhs[0] = out;
+  c.plhs[0] = array_from_volume(volren::resize(v, m));
 }
 
-// volren_mex('grad', data) -> [gx, gy, gz] single: central differences along x, y and z (dims
-// 1, 2, 3), one-sided at the borders, zero along a singleton dimension -- what MATLAB's
-// gradient(F) computes for unit spacing (its outputs 2, 1, 3, because gradient's first output
-// runs along columns).
+// volren_mex('grad', data) -> [gx, gy, gz] single: the derivatives along x, y and z (dims 1, 2,
+// 3) of volren::gradient -- what MATLAB's gradient(F) computes for unit spacing (its outputs
+// 2, 1, 3, because gradient's first output runs along columns).
 void cmd_grad(const Call& c) {
   c.inputs(1);
   c.outputs(3);
-  const mxArray* data = c.at(0, "data");
-  const volren::Dims n = volume_dims(data, "Data");
-  volren::check_host_allocation(n.count(), sizeof(float), "Data");
-  const std::vector<float> f = floats_of(data, "Data");
-  const mwSize dims[3] = {mw(n.x), mw(n.y), mw(n.z)};
-  const std::size_t strides[3] = {1, n.x, n.x * n.y};
-  const std::size_t lens[3] = {n.x, n.y, n.z};
-  for (int axis = 0; axis < 3; ++axis) {
-    mxArray* out = numeric_array(dims, mxSINGLE_CLASS);
-    float* g = static_cast<float*>(mxGetData(out));
-    const std::size_t s = strides[axis];
-    const std::size_t len = lens[axis];
-    for (std::size_t k = 0; k < n.z; ++k) {
-      for (std::size_t j = 0; j < n.y; ++j) {
-        for (std::size_t i = 0; i < n.x; ++i) {
-          const std::size_t idx = i + n.x * (j + n.y * k);
-          const std::size_t pos = axis == 0 ? i : (axis == 1 ? j : k);
-          float v = 0.0f;
-          if (len > 1) {
-            if (pos == 0) {
-              v = f[idx + s] - f[idx];
-            } else if (pos == len - 1) {
-              v = f[idx] - f[idx - s];
-            } else {
-              v = (f[idx + s] - f[idx - s]) / 2.0f;
-            }
-          }
-          g[idx] = v;
-        }
-      }
-    }
-    if (axis < c.nlhs || axis == 0)
-      c.plhs[axis] = out;
-    else
-      mxDestroyArray(out);
-  }
+  const volren::GradientVolumes g = volren::gradient(borrow_array(c.at(0, "data"), "Data"));
+  c.plhs[0] = array_from_volume(g.x);
+  if (c.nlhs >= 2) c.plhs[1] = array_from_volume(g.y);
+  if (c.nlhs >= 3) c.plhs[2] = array_from_volume(g.z);
 }
 
 // volren_mex('hg', n, g [, 'original' | 'physical']) -> n x n x n single (SPEC §7 layout:
