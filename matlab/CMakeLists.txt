@@ -9,7 +9,19 @@
 
 find_program(VOLREN_OCTAVE_CLI octave-cli)
 
-set(VOLREN_MEX_SOURCE ${CMAKE_CURRENT_SOURCE_DIR}/src/volren_mex.cpp)
+# The MEX sources, by command group (src/mex_commands.hpp), and the headers they share.
+set(VOLREN_MEX_SOURCES
+    ${CMAKE_CURRENT_SOURCE_DIR}/src/mex_main.cpp
+    ${CMAKE_CURRENT_SOURCE_DIR}/src/mex_args.cpp
+    ${CMAKE_CURRENT_SOURCE_DIR}/src/mex_render.cpp
+    ${CMAKE_CURRENT_SOURCE_DIR}/src/mex_volumes.cpp
+    ${CMAKE_CURRENT_SOURCE_DIR}/src/mex_files.cpp)
+set(VOLREN_MEX_HEADERS
+    ${CMAKE_CURRENT_SOURCE_DIR}/src/mex_args.hpp
+    ${CMAKE_CURRENT_SOURCE_DIR}/src/mex_commands.hpp
+    ${CMAKE_CURRENT_SOURCE_DIR}/src/mex_state.hpp)
+# Passed to build_mex.cmake as one argument: a ;-list would split into several.
+string(REPLACE ";" "|" _mex_sources_arg "${VOLREN_MEX_SOURCES}")
 set(VOLREN_MEX_OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/volren_mex.mex)
 set(VOLREN_MEX_CXXFLAGS "-std=c++20 -O2 -Wall -Wextra")
 set(VOLREN_MEX_LINK_RECORD ${CMAKE_CURRENT_BINARY_DIR}/volren_mex_link.txt)
@@ -24,7 +36,7 @@ set_property(TARGET volren_mex_linkinfo PROPERTY RULE_LAUNCH_LINK
 set(VOLREN_MEX_FLAGS ${CMAKE_CURRENT_BINARY_DIR}/volren_mex_flags.txt)
 add_custom_command(TARGET volren_mex_linkinfo POST_BUILD
   COMMAND ${CMAKE_COMMAND} -DMODE=flags -DLINK_RECORD=${VOLREN_MEX_LINK_RECORD}
-          -DSOURCE=${VOLREN_MEX_SOURCE} -DINCLUDE=${PROJECT_SOURCE_DIR}/include
+          "-DSOURCES=${_mex_sources_arg}" -DINCLUDE=${PROJECT_SOURCE_DIR}/include
           "-DCXXFLAGS=${VOLREN_MEX_CXXFLAGS}" -DFLAGS_FILE=${VOLREN_MEX_FLAGS}
           -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/build_mex.cmake
   VERBATIM)
@@ -36,7 +48,7 @@ if(VOLREN_MKOCTFILE)
     COMMAND ${CMAKE_COMMAND} -DMODE=build -DFLAGS_FILE=${VOLREN_MEX_FLAGS}
             -DMKOCTFILE=${VOLREN_MKOCTFILE} -DOUTPUT=${VOLREN_MEX_OUTPUT}
             -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/build_mex.cmake
-    DEPENDS ${VOLREN_MEX_SOURCE} volren volren_mex_linkinfo
+    DEPENDS ${VOLREN_MEX_SOURCES} ${VOLREN_MEX_HEADERS} volren volren_mex_linkinfo
             ${CMAKE_CURRENT_SOURCE_DIR}/cmake/build_mex.cmake
     WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}
     COMMENT "Building the Octave MEX file volren_mex.mex (mkoctfile --mex)"

@@ -3,15 +3,16 @@ function volren_build(buildDir)
     %
     %   volren_build() builds the volren C++ library with CMake (in <repo>/build,
     %   or in the folder named by the environment variable VOLREN_BUILD_DIR),
-    %   then compiles matlab/src/volren_mex.cpp against it into matlab/volren_mex
-    %   (.mex in GNU Octave through mkoctfile --mex, .mexa64 in MATLAB through mex).
+    %   then compiles the MEX sources (matlab/src/mex_*.cpp, listed in the flags
+    %   file below) against it into matlab/volren_mex (.mex in GNU Octave through
+    %   mkoctfile --mex, .mexa64 in MATLAB through mex).
     %   volren_build(buildDir) uses that CMake build folder.
     %
     %   The libraries to link are read from <buildDir>/matlab/volren_mex_flags.txt,
     %   which CMake writes when it links its helper target volren_mex_linkinfo,
     %   so this build links exactly what CMake links. The CUDA
     %   backend is included when the CMake build has it (VOLREN_CUDA=ON); the MEX
-    %   source itself has no CUDA code, so plain mex suffices in MATLAB.
+    %   sources have no CUDA code, so plain mex suffices in MATLAB.
     %
     %   Needs cmake and a C++20 compiler on the PATH. From a shell, the same is
     %   cmake --build <buildDir> --target volren_octave.
@@ -38,7 +39,7 @@ function volren_build(buildDir)
               'volren_build: %s is missing; configure with -DVOLREN_BUILD_OCTAVE=ON', ...
               flagsFile);
     end
-    [cxxflags, include, source, links] = read_flags(flagsFile);
+    [cxxflags, include, sources, links] = read_flags(flagsFile);
 
     output = fullfile(here, 'volren_mex');
     if isOctave
@@ -47,19 +48,23 @@ function volren_build(buildDir)
         cleanup = onCleanup(@() setenv('CXXFLAGS', old));
         olddir = cd(here);
         back = onCleanup(@() cd(olddir));
-        [out, status] = mkoctfile('--mex', '-o', [output, '.mex'], ['-I', include], source, ...
-                                  links{:});
+        [out, status] = mkoctfile('--mex', '-o', [output, '.mex'], ['-I', include], ...
+                                  sources{:}, links{:});
+        % mkoctfile leaves one object per source here.
+        for k = 1:numel(sources)
+            [~, name] = fileparts(sources{k});
+            if exist(fullfile(here, [name, '.o']), 'file')
+                delete(fullfile(here, [name, '.o']));
+            end
+        end
         if status ~= 0
             error('volren:internal', 'volren_build: mkoctfile failed:\n%s', out);
-        end
-        if exist(fullfile(here, 'volren_mex.o'), 'file')
-            delete(fullfile(here, 'volren_mex.o'));
         end
         fprintf('volren_build: wrote %s.mex\n', output);
     else
         % MATLAB: mex takes -L/-l and archives the same way.
-        mex(['CXXFLAGS=$CXXFLAGS ', cxxflags], '-output', output, ['-I', include], source, ...
-            links{:});
+        mex(['CXXFLAGS=$CXXFLAGS ', cxxflags], '-output', output, ['-I', include], ...
+            sources{:}, links{:});
         fprintf('volren_build: wrote %s.%s\n', output, mexext());
     end
 end
@@ -72,12 +77,12 @@ function run_command(cmd)
     end
 end
 
-function [cxxflags, include, source, links] = read_flags(file)
+function [cxxflags, include, sources, links] = read_flags(file)
     text = fileread(file);
     lines = regexp(text, '\r?\n', 'split');
     cxxflags = '';
     include = '';
-    source = '';
+    sources = {};
     links = {};
     for k = 1:numel(lines)
         line = lines{k};
@@ -93,7 +98,7 @@ function [cxxflags, include, source, links] = read_flags(file)
             case 'include'
                 include = value;
             case 'source'
-                source = value;
+                sources{end + 1} = value; %#ok<AGROW>
             case 'link'
                 links{end + 1} = value; %#ok<AGROW>
         end

@@ -1,12 +1,13 @@
 # The two steps of building volren_mex.mex with mkoctfile --mex:
 #
-#   cmake -DMODE=flags -DLINK_RECORD=<volren_mex_link.txt> -DSOURCE=<volren_mex.cpp>
+#   cmake -DMODE=flags -DLINK_RECORD=<volren_mex_link.txt> -DSOURCES=<a.cpp|b.cpp|...>
 #         -DINCLUDE=<include dir> -DCXXFLAGS=<flags> -DFLAGS_FILE=<volren_mex_flags.txt>
 #         -P build_mex.cmake
 #     (after the helper target volren_mex_linkinfo linked) writes FLAGS_FILE: "key=value"
-#     lines cxxflags, include, source and one link= per library -- every argument after the
-#     last object file of the recorded link (libvolren.a, then what volren links, in CMake's
-#     order). matlab/volren_build.m reads the same file.
+#     lines cxxflags, include, one source= per MEX source file (SOURCES is |-separated) and
+#     one link= per library -- every argument after the last object file of the recorded link
+#     (libvolren.a, then what volren links, in CMake's order). matlab/volren_build.m reads the
+#     same file.
 #
 #   cmake -DMODE=build -DFLAGS_FILE=<...> -DMKOCTFILE=<mkoctfile> -DOUTPUT=<volren_mex.mex>
 #         -P build_mex.cmake
@@ -42,7 +43,11 @@ if(MODE STREQUAL "flags")
       endif()
     endforeach()
   endif()
-  set(text "cxxflags=${CXXFLAGS}\ninclude=${INCLUDE}\nsource=${SOURCE}\n")
+  set(text "cxxflags=${CXXFLAGS}\ninclude=${INCLUDE}\n")
+  string(REPLACE "|" ";" sources "${SOURCES}")
+  foreach(s IN LISTS sources)
+    string(APPEND text "source=${s}\n")
+  endforeach()
   foreach(a IN LISTS libraries)
     string(APPEND text "link=${a}\n")
   endforeach()
@@ -50,13 +55,14 @@ if(MODE STREQUAL "flags")
 elseif(MODE STREQUAL "build")
   file(STRINGS "${FLAGS_FILE}" lines)
   set(libraries)
+  set(sources)
   foreach(line IN LISTS lines)
     if(line MATCHES "^cxxflags=(.*)$")
       set(cxxflags "${CMAKE_MATCH_1}")
     elseif(line MATCHES "^include=(.*)$")
       set(include "${CMAKE_MATCH_1}")
     elseif(line MATCHES "^source=(.*)$")
-      set(source "${CMAKE_MATCH_1}")
+      list(APPEND sources "${CMAKE_MATCH_1}")
     elseif(line MATCHES "^link=(.*)$")
       list(APPEND libraries "${CMAKE_MATCH_1}")
     endif()
@@ -64,10 +70,14 @@ elseif(MODE STREQUAL "build")
   get_filename_component(dir "${OUTPUT}" DIRECTORY)
   execute_process(
     COMMAND ${CMAKE_COMMAND} -E env "CXXFLAGS=${cxxflags}"
-            ${MKOCTFILE} --mex -o ${OUTPUT} -I${include} ${source} ${libraries}
+            ${MKOCTFILE} --mex -o ${OUTPUT} -I${include} ${sources} ${libraries}
     WORKING_DIRECTORY "${dir}"
     RESULT_VARIABLE rc)
-  file(REMOVE "${dir}/volren_mex.o")
+  # mkoctfile leaves one object per source in the working directory.
+  foreach(s IN LISTS sources)
+    get_filename_component(name "${s}" NAME_WE)
+    file(REMOVE "${dir}/${name}.o")
+  endforeach()
   if(NOT rc EQUAL 0)
     message(FATAL_ERROR "build_mex.cmake: mkoctfile failed (${rc})")
   endif()

@@ -1,0 +1,360 @@
+// volren_mex's renderer commands: new, delete, render, renderScene, memInfo, memClear and the
+// MEX-wide counters (state). The volumes a render names come in as borrowed views
+// (resolve_volume, mex_main.cpp).
+#include <cmath>
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "mex.h"
+#include "mex_args.hpp"
+#include "mex_commands.hpp"
+#include "mex_state.hpp"
+#include "volren/camera.hpp"
+#include "volren/image.hpp"
+#include "volren/limits.hpp"
+#include "volren/pass.hpp"
+#include "volren/renderer.hpp"
+#include "volren/scene.hpp"
+#include "volren/stereo.hpp"
+#include "volren/volume.hpp"
+
+namespace volren::mex {
+namespace {
+
+RendererState& renderer_for(const mxArray* a) {
+  const std::uint64_t h = uint64_scalar(a, "handle");
+  auto it = state().renderers.find(h);
+  if (it == state().renderers.end()) {
+    invalid("handle", "is not a live renderer (it was deleted, or the MEX file was reloaded)");
+  }
+  return *it->second;
+}
+
+mxArray* resident_volumes(const std::vector<volren::ResidentVolume>& list) {
+  const char* names[] = {"id", "version", "dims", "type", "bytes", "roles"};
+  mxArray* s = mxCreateStructMatrix(1, list.size(), 6, names);
+  for (std::size_t i = 0; i < list.size(); ++i) {
+    const volren::ResidentVolume& v = list[i];
+    mxSetField(s, i, "id", double_scalar(static_cast<double>(v.id)));
+    mxSetField(s, i, "version", double_scalar(static_cast<double>(v.version)));
+    mxArray* dims = mxCreateDoubleMatrix(1, 3, mxREAL);
+    double* d = mxGetPr(dims);
+    d[0] = static_cast<double>(v.dims.x);
+    d[1] = static_cast<double>(v.dims.y);
+    d[2] = static_cast<double>(v.dims.z);
+    mxSetField(s, i, "dims", dims);
+    mxSetField(s, i, "type", string_array(volren::to_string(v.type)));
+    mxSetField(s, i, "bytes", double_scalar(static_cast<double>(v.bytes)));
+    mxSetField(s, i, "roles", cell_of_strings(v.roles, false));
+  }
+  return s;
+}
+
+// Rows of an n x 3 matrix given as a 1x3 (same for every frame) or frames x 3 array.
+std::vector<volren::Vec3> per_frame_rows(const mxArray* a, const std::string& name,
+                                         std::size_t frames) {
+  const std::vector<double> v = doubles(a, name);
+  for (double x : v) {
+    if (!std::isfinite(x)) invalid(name, "must be finite");
+  }
+  const std::size_t rows = mxGetM(a);
+  if (mxGetN(a) != 3 || (rows != 1 && rows != frames)) {
+    invalid(name, "must be 1x3 or " + std::to_string(frames) + "x3, got " +
+                      std::to_string(mxGetM(a)) + "x" + std::to_string(mxGetN(a)));
+  }
+  std::vector<volren::Vec3> out(frames);
+  for (std::size_t f = 0; f < frames; ++f) {
+    const std::size_t r = rows == 1 ? 0 : f;
+    out[f] = {static_cast<float>(v[r]), static_cast<float>(v[r + rows]),
+              static_cast<float>(v[r + 2 * rows])};
+  }
+  return out;
+}
+
+// Index (1-based, 0 = none) of a role's volume in the call's volume list.
+std::size_t role_index(const mxArray* cfg, const char* name, std::size_t count) {
+  const double v = scalar(field(cfg, name, "cfg"), std::string("cfg.") + name);
+  if (v < 0 || v > static_cast<double>(count) || v != std::floor(v)) {
+    invalid(std::string("cfg.") + name, "must be 0 or a volume index in [1, " +
+                                            std::to_string(count) + "], got " + std::to_string(v));
+  }
+  return static_cast<std::size_t>(v);
+}
+
+}  // namespace
+
+void cmd_new(const Call& c) {
+  c.inputs(2);
+  c.outputs(1);
+  volren::RendererOptions options;
+  if (c.nrhs >= 1)
+    options.backend = volren::parse_backend(text(c.at(0, "backend"), "Backend"), "Backend");
+  if (c.nrhs >= 2) {
+    const double t = scalar(c.at(1, "threads"), "threads");
+    if (t < 0 || t != std::floor(t) || t > 4096) {
+      invalid("threads", "must be an integer in [0, 4096] (0 = all), got " + std::to_string(t));
+    }
+    options.threads = static_cast<int>(t);
+  }
+  auto rs = std::make_unique<RendererState>(options);
+  rs->renderer.set_warning_handler([](const volren::Warning& w) { state().warnings.push_back(w); });
+  const std::uint64_t h = fresh_id();
+  state().renderers.emplace(h, std::move(rs));
+  c.plhs[0] = uint64_value(h);
+}
+
+void cmd_delete(const Call& c) {
+  c.inputs(1);
+  c.outputs(0);
+  state().renderers.erase(uint64_scalar(c.at(0, "handle"), "handle"));
+}
+
+void cmd_mem_clear(const Call& c) {
+  c.inputs(1);
+  c.outputs(0);
+  renderer_for(c.at(0, "handle")).renderer.release();
+}
+
+void cmd_mem_info(const Call& c) {
+  c.inputs(1);
+  c.outputs(1);
+  RendererState& rs = renderer_for(c.at(0, "handle"));
+  const volren::MemoryReport r = rs.renderer.memory_report();
+  const char* names[] = {"backend",       "device",      "uploadCount",     "uploadBytes",
+                         "residentBytes", "bufferBytes", "deviceFreeBytes", "deviceTotalBytes",
+                         "volumeUpdates", "frames",      "borrows",         "marks",
+                         "cachedVolumes", "volumes"};
+  constexpr int kFields = sizeof(names) / sizeof(names[0]);
+  mxArray* s = mxCreateStructMatrix(1, 1, kFields, names);
+  mxSetField(s, 0, "backend", string_array(volren::to_string(rs.renderer.backend())));
+  mxSetField(s, 0, "device", string_array(rs.renderer.device_name()));
+  mxSetField(s, 0, "uploadCount", double_scalar(static_cast<double>(r.upload_count)));
+  mxSetField(s, 0, "uploadBytes", double_scalar(static_cast<double>(r.upload_bytes)));
+  mxSetField(s, 0, "residentBytes", double_scalar(static_cast<double>(r.resident_bytes)));
+  mxSetField(s, 0, "bufferBytes", double_scalar(static_cast<double>(r.buffer_bytes)));
+  mxSetField(s, 0, "deviceFreeBytes", double_scalar(static_cast<double>(r.device_free_bytes)));
+  mxSetField(s, 0, "deviceTotalBytes", double_scalar(static_cast<double>(r.device_total_bytes)));
+  mxSetField(s, 0, "volumeUpdates", double_scalar(static_cast<double>(rs.volume_updates)));
+  mxSetField(s, 0, "frames", double_scalar(static_cast<double>(rs.frames)));
+  mxSetField(s, 0, "borrows", double_scalar(static_cast<double>(state().borrows)));
+  mxSetField(s, 0, "marks", double_scalar(static_cast<double>(state().marks)));
+  mxSetField(s, 0, "cachedVolumes", double_scalar(static_cast<double>(state().volumes.size())));
+  mxSetField(s, 0, "volumes", resident_volumes(r.volumes));
+  c.plhs[0] = s;
+}
+
+// volren_mex('render', handle, cfg, ids, versions, data1, ..., dataK)
+//   -> rgb (H x W x 3 [x n] single) [, alpha (H x W [x n] single)]
+// cfg (built by VolumeRender.m; world conventions already applied there):
+//   width, height, focalLength, distance, xOffset, stereo ('anaglyph' | 'sideBySide'),
+//   rotations (3x3xn), factors, maskFactors (1x3 or nx3), color, opacityThreshold,
+//   elementSize (x y z), lights (N x 6: x y z r g b), emission, absorption, reflection,
+//   gradientX, gradientY, gradientZ, illumination, mask (volume indices, 0 = none),
+//   maskThreshold, allowNonFinite, step (0 = the SPEC §4 default).
+void cmd_render(const Call& c) {
+  c.outputs(2);
+  RendererState& rs = renderer_for(c.at(0, "handle"));
+  const mxArray* cfg = c.at(1, "cfg");
+  const mxArray* ids_arg = c.at(2, "ids");
+  if (mxGetClassID(ids_arg) != mxUINT64_CLASS) invalid("ids", "must be uint64");
+  const std::size_t count = mxGetNumberOfElements(ids_arg);
+  const std::vector<double> versions = doubles(c.at(3, "versions"), "versions");
+  if (versions.size() != count) invalid("versions", "must have one element per id");
+  if (c.nrhs != 4 + static_cast<int>(count)) {
+    invalid("volumes", "expected " + std::to_string(count) +
+                           " data arrays after the versions, got " + std::to_string(c.nrhs - 4));
+  }
+  const auto* ids = static_cast<const std::uint64_t*>(mxGetData(ids_arg));
+  std::vector<volren::Volume> vols;
+  vols.reserve(count);
+  for (std::size_t i = 0; i < count; ++i) {
+    vols.push_back(
+        resolve_volume(ids[i], versions[i], c.prhs[4 + i], "volume " + std::to_string(i + 1)));
+  }
+
+  const int width = positive_int(field(cfg, "width", "cfg"), "ImageResolution(1)");
+  const int height = positive_int(field(cfg, "height", "cfg"), "ImageResolution(2)");
+
+  const mxArray* rot = field(cfg, "rotations", "cfg");
+  const std::vector<double> rotations = doubles(rot, "RotationMatrix");
+  const mwSize* rd = mxGetDimensions(rot);
+  if (rotations.empty() || mxGetNumberOfDimensions(rot) > 3 || rd[0] != 3 || rd[1] != 3) {
+    invalid("RotationMatrix", "must be 3x3 (3x3xn for a sequence)");
+  }
+  const std::size_t frames = rotations.size() / 9;
+
+  volren::Pass pass;
+  const auto role = [&](const char* name) -> std::optional<volren::Volume> {
+    const std::size_t i = role_index(cfg, name, count);
+    if (i == 0) return std::nullopt;
+    return vols[i - 1];
+  };
+  pass.emission = role("emission");
+  pass.absorption = role("absorption");
+  if (auto r = role("reflection")) pass.reflection = *r;
+  pass.gradient_x = role("gradientX");
+  pass.gradient_y = role("gradientY");
+  pass.gradient_z = role("gradientZ");
+  pass.illumination = role("illumination");
+  const std::optional<volren::Volume> mask_volume = role("mask");
+
+  pass.color = vec3(finite_values(field(cfg, "color", "cfg"), "Color", 3));
+  pass.opacity_threshold =
+      static_cast<float>(scalar(field(cfg, "opacityThreshold", "cfg"), "OpacityThreshold"));
+  pass.element_size = vec3(finite_values(field(cfg, "elementSize", "cfg"), "ElementSizeUm", 3));
+  const double step = scalar(field(cfg, "step", "cfg"), "step");
+  if (step != 0) pass.step = static_cast<float>(step);
+  pass.allow_nonfinite = scalar(field(cfg, "allowNonFinite", "cfg"), "AllowNonFinite") != 0;
+
+  const mxArray* lights_arg = field(cfg, "lights", "cfg");
+  const std::vector<double> lights = doubles(lights_arg, "LightSources");
+  if (!lights.empty()) {
+    if (mxGetN(lights_arg) != 6) invalid("LightSources", "internal layout must be N x 6");
+    const std::size_t n = mxGetM(lights_arg);
+    for (std::size_t l = 0; l < n; ++l) {
+      volren::Light light;
+      light.position = {static_cast<float>(lights[l]), static_cast<float>(lights[l + n]),
+                        static_cast<float>(lights[l + 2 * n])};
+      light.color = {static_cast<float>(lights[l + 3 * n]), static_cast<float>(lights[l + 4 * n]),
+                     static_cast<float>(lights[l + 5 * n])};
+      pass.lights.push_back(light);
+    }
+  }
+
+  const std::vector<volren::Vec3> factors =
+      per_frame_rows(field(cfg, "factors", "cfg"), "factors", frames);
+  const std::vector<volren::Vec3> mask_factors =
+      per_frame_rows(field(cfg, "maskFactors", "cfg"), "maskFactors", frames);
+  if (mask_volume) {
+    const float t = static_cast<float>(scalar(field(cfg, "maskThreshold", "cfg"), "MaskThreshold"));
+    pass.masks.push_back({volren::Mask::threshold(*mask_volume, t), {}});
+  }
+
+  volren::Camera camera;
+  camera.focal_length = static_cast<float>(scalar(field(cfg, "focalLength", "cfg"), "FocalLength"));
+  camera.distance = static_cast<float>(scalar(field(cfg, "distance", "cfg"), "DistanceToObject"));
+  const double x_offset = scalar(field(cfg, "xOffset", "cfg"), "CameraXOffset");
+  const std::string stereo = text(field(cfg, "stereo", "cfg"), "StereoOutput");
+  volren::StereoOptions stereo_options;
+  stereo_options.x_offset = static_cast<float>(x_offset);
+  if (stereo == "anaglyph") {
+    stereo_options.mode = volren::StereoMode::anaglyph;
+  } else if (stereo == "sideBySide") {
+    stereo_options.mode = volren::StereoMode::side_by_side;
+  } else {
+    invalid("StereoOutput", "must be anaglyph or sideBySide, got " + stereo);
+  }
+
+  // The whole output is allocated after the first frame: refuse an absurd sequence up front.
+  volren::check_host_allocation(static_cast<std::size_t>(width) * height * (x_offset != 0 ? 2 : 1),
+                                frames * 4 * sizeof(float), "frames");
+  mxArray* rgb = nullptr;
+  mxArray* alpha = nullptr;
+  volren::Image image;
+  for (std::size_t f = 0; f < frames; ++f) {
+    for (int r = 0; r < 3; ++r) {
+      for (int col = 0; col < 3; ++col) {
+        // MATLAB's column-major 3x3: element (r, col) at r + 3*col.
+        camera.rotation.m[r][col] = static_cast<float>(rotations[f * 9 + r + 3 * col]);
+      }
+    }
+    pass.factors = {factors[f].x, factors[f].y, factors[f].z};
+    if (mask_volume)
+      pass.masks.front().factors = {mask_factors[f].x, mask_factors[f].y, mask_factors[f].z};
+    const std::span<const volren::Pass> passes(&pass, 1);
+    if (x_offset == 0) {
+      rs.renderer.render_into(passes, camera, width, height, image);
+    } else {
+      image = volren::render_stereo(rs.renderer, passes, camera, width, height, stereo_options);
+    }
+    if (f == 0) {
+      // Counted once the scene rendered: a failed render changes no bookkeeping.
+      for (std::size_t i = 0; i < count; ++i) {
+        auto [it, inserted] = rs.rendered_versions.emplace(ids[i], versions[i]);
+        if (inserted || it->second != versions[i]) {
+          it->second = versions[i];
+          ++rs.volume_updates;
+        }
+      }
+      const mwSize rgb_dims[4] = {static_cast<mwSize>(image.height),
+                                  static_cast<mwSize>(image.width), 3, mw(frames)};
+      rgb = numeric_array(std::span<const mwSize>(rgb_dims, frames > 1 ? 4 : 3), mxSINGLE_CLASS);
+      if (c.nlhs >= 2) {
+        const mwSize a_dims[3] = {static_cast<mwSize>(image.height),
+                                  static_cast<mwSize>(image.width), mw(frames)};
+        alpha = numeric_array(std::span<const mwSize>(a_dims, frames > 1 ? 3 : 2), mxSINGLE_CLASS);
+      }
+    }
+    ++rs.frames;
+    const std::size_t h = static_cast<std::size_t>(image.height);
+    const std::size_t w = static_cast<std::size_t>(image.width);
+    float* out = static_cast<float*>(mxGetData(rgb)) + f * h * w * 3;
+    float* out_alpha = alpha ? static_cast<float*>(mxGetData(alpha)) + f * h * w : nullptr;
+    // image(row, col, :) is pixel (col-1, row-1): row-major RGBA to column-major H x W x 3.
+    for (std::size_t x = 0; x < w; ++x) {
+      for (std::size_t y = 0; y < h; ++y) {
+        const float* p = image.pixel(static_cast<int>(x), static_cast<int>(y));
+        const std::size_t o = y + h * x;
+        out[o] = p[0];
+        out[o + h * w] = p[1];
+        out[o + 2 * h * w] = p[2];
+        if (out_alpha) out_alpha[o] = p[3];
+      }
+    }
+  }
+  c.plhs[0] = rgb;
+  if (c.nlhs >= 2) c.plhs[1] = alpha;
+}
+
+// volren_mex('renderScene', file.json [, backend]) -> H x W x 4 single (RGBA): the scene file's
+// first image (its stereo setting included; no animation), as the C++ API renders it.
+void cmd_render_scene(const Call& c) {
+  c.inputs(2);
+  c.outputs(1);
+  const volren::Scene scene = volren::load_scene(text(c.at(0, "scene file"), "scene file"));
+  volren::RendererOptions options;
+  options.backend =
+      c.nrhs >= 2 ? volren::parse_backend(text(c.at(1, "backend"), "backend")) : scene.backend;
+  volren::Renderer renderer(options);
+  renderer.set_warning_handler([](const volren::Warning& w) { state().warnings.push_back(w); });
+  const volren::Image image =
+      scene.stereo ? volren::render_stereo(renderer, scene.passes, scene.camera, scene.width,
+                                           scene.height, *scene.stereo)
+                   : renderer.render(scene.passes, scene.camera, scene.width, scene.height);
+  const std::size_t h = image.height, w = image.width;
+  const mwSize dims[3] = {mw(h), mw(w), 4};
+  mxArray* out = numeric_array(dims, mxSINGLE_CLASS);
+  float* o = static_cast<float*>(mxGetData(out));
+  for (std::size_t x = 0; x < w; ++x) {
+    for (std::size_t y = 0; y < h; ++y) {
+      const float* p = image.pixel(static_cast<int>(x), static_cast<int>(y));
+      for (std::size_t ch = 0; ch < 4; ++ch) o[y + h * x + h * w * ch] = p[ch];
+    }
+  }
+  c.plhs[0] = out;
+}
+
+// volren_mex('state') -> struct with the MEX-wide counters (for tests).
+void cmd_state(const Call& c) {
+  c.inputs(0);
+  c.outputs(1);
+  const char* names[] = {"borrows",   "marks",  "cachedVolumes",
+                         "renderers", "movies", "hostBytesInUse"};
+  mxArray* s = mxCreateStructMatrix(1, 1, 6, names);
+  mxSetField(s, 0, "borrows", double_scalar(static_cast<double>(state().borrows)));
+  mxSetField(s, 0, "marks", double_scalar(static_cast<double>(state().marks)));
+  mxSetField(s, 0, "cachedVolumes", double_scalar(static_cast<double>(state().volumes.size())));
+  mxSetField(s, 0, "renderers", double_scalar(static_cast<double>(state().renderers.size())));
+  mxSetField(s, 0, "movies", double_scalar(static_cast<double>(state().movies.size())));
+  // Bytes of the volumes volren owns (borrowed views are not counted): shows that the
+  // toolbox's volumes are not copied.
+  mxSetField(s, 0, "hostBytesInUse",
+             double_scalar(static_cast<double>(volren::host_bytes_in_use())));
+  c.plhs[0] = s;
+}
+
+}  // namespace volren::mex
