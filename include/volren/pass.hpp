@@ -1,6 +1,7 @@
 // One render pass: the volumes in their roles and the material (SPEC §1, §5).
 #pragma once
 
+#include <cstddef>
 #include <optional>
 #include <vector>
 
@@ -26,9 +27,21 @@ class Mask {
  public:
   static constexpr int kMaxLeaves = 4;
 
+  /// The half of the box on one side of a plane normal to an axis (0 = x, 1 = y, 2 = z): inside
+  /// where the box coordinate along the axis is > `at` (positive_side) or < `at`, with `at` in
+  /// [-1, 1] box units (the box spans [-b, b]; 0 is through the centre).
+  struct HalfSpace {
+    int axis = 0;
+    bool positive_side = true;
+    float at = 0.0f;
+    friend bool operator==(const HalfSpace&, const HalfSpace&) = default;
+  };
   struct Leaf {
     Volume volume;
     float threshold = 0.5f;
+    /// Set for the leaves half_space() makes (`volume` is then its ramp), so that a scene file
+    /// can name the half space instead of a volume it never declared.
+    std::optional<HalfSpace> half_space;
   };
   /// Postfix program: code >= 0 pushes "leaf[code](q) > threshold"; the
   /// negative codes pop two values and push their combination.
@@ -39,6 +52,10 @@ class Mask {
   Mask() = default;
   /// Inside where volume(q) > threshold.
   static Mask threshold(Volume volume, float threshold = 0.5f);
+  /// A half space (see HalfSpace) as one threshold leaf over a ramp volume of kRampVoxels
+  /// voxels along the axis. Throws Error(invalid_argument) naming "axis" or "at".
+  static Mask half_space(int axis, bool positive_side, float at = 0.0f);
+  static constexpr std::size_t kRampVoxels = 256;
   Mask unite(const Mask& other) const;      ///< this OR other
   Mask intersect(const Mask& other) const;  ///< this AND other
   Mask subtract(const Mask& other) const;   ///< this AND NOT other
@@ -61,8 +78,8 @@ struct MaskedFactors {
 
 /// Parameters (type, default, meaning) are documented once in docs/parameters.md.
 struct Pass {
-  std::optional<Volume> emission;    ///< E; defines the box (SPEC §2). Required.
-  std::optional<Volume> absorption;  ///< A. Required. May be the same Volume as E.
+  std::optional<Volume> emission;              ///< E; defines the box (SPEC §2). Required.
+  std::optional<Volume> absorption;            ///< A. Required. May be the same Volume as E.
   Volume reflection = Volume::constant(1.0f);  ///< Rf
   /// Precomputed gradient: all three or none (none = central differences of E).
   std::optional<Volume> gradient_x, gradient_y, gradient_z;
@@ -70,8 +87,8 @@ struct Pass {
   std::optional<Volume> illumination;
   std::vector<Light> lights;
   Factors factors;
-  Vec3 color{1.0f, 1.0f, 1.0f};   ///< material colour C
-  float opacity_threshold = 0.95f;  ///< tau, in (0, 1]
+  Vec3 color{1.0f, 1.0f, 1.0f};         ///< material colour C
+  float opacity_threshold = 0.95f;      ///< tau, in (0, 1]
   Vec3 element_size{1.0f, 1.0f, 1.0f};  ///< voxel spacing (x, y, z), each > 0
   /// Step along the ray in world units; unset = SPEC §4 default from E's dims.
   std::optional<float> step;

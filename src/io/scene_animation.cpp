@@ -45,11 +45,6 @@ using json_fields::volume_ref;
 
 // --- masks ---
 
-/// A half-space as a ramp volume: voxel i of n along the axis holds (i + 0.5)/n, so the SPEC §2
-/// trilinear sample at box coordinate q is q itself (for q in [0.5/n, 1 - 0.5/n]) and
-/// "sample > q0" is the half-space q > q0.
-constexpr std::size_t kRampVoxels = 256;
-
 Mask half_space(const json& j, const std::string& path) {
   object_at(j, path);
   check_keys(j, path, {"axis", "side", "at"});
@@ -66,23 +61,15 @@ Mask half_space(const json& j, const std::string& path) {
     }
     positive = side == "+";
   }
-  double at = 0.0;
+  float at = 0.0f;
   if (const json* a = find(j, "at")) {
-    at = number(*a, member(path, "at"));
-    if (at < -1.0 || at > 1.0) {
+    const double v = number(*a, member(path, "at"));
+    if (v < -1.0 || v > 1.0) {
       fail(member(path, "at"), "is in box units and must be in [-1, 1], got " + a->dump());
     }
+    at = static_cast<float>(v);
   }
-  Dims dims{1, 1, 1};
-  (axis == "x" ? dims.x : axis == "y" ? dims.y : dims.z) = kRampVoxels;
-  std::vector<float> ramp(kRampVoxels);
-  for (std::size_t i = 0; i < kRampVoxels; ++i) {
-    const float q = static_cast<float>((static_cast<double>(i) + 0.5) / kRampVoxels);
-    ramp[i] = positive ? q : 1.0f - q;
-  }
-  const double q0 = 0.5 * (at + 1.0);
-  return Mask::threshold(Volume::from_vector(dims, std::move(ramp)),
-                         static_cast<float>(positive ? q0 : 1.0 - q0));
+  return Mask::half_space(axis == "x" ? 0 : axis == "y" ? 1 : 2, positive, at);
 }
 
 class MaskBuilder {

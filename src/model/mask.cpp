@@ -1,6 +1,8 @@
 // Mask expressions: thresholded volumes combined by union, intersection, difference.
 #include <cmath>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "volren/error.hpp"
 #include "volren/pass.hpp"
@@ -13,8 +15,34 @@ Mask Mask::threshold(Volume volume, float threshold) {
                 "mask threshold must be finite, got " + std::to_string(threshold));
   }
   Mask m;
-  m.leaves_.push_back({std::move(volume), threshold});
+  m.leaves_.push_back({std::move(volume), threshold, std::nullopt});
   m.program_.push_back(0);
+  return m;
+}
+
+Mask Mask::half_space(int axis, bool positive_side, float at) {
+  if (axis < 0 || axis > 2) {
+    throw Error(ErrorCategory::invalid_argument, "axis",
+                "must be 0 (x), 1 (y) or 2 (z), got " + std::to_string(axis));
+  }
+  if (!(at >= -1.0f && at <= 1.0f)) {
+    throw Error(ErrorCategory::invalid_argument, "at",
+                "is in box units and must be in [-1, 1], got " + std::to_string(at));
+  }
+  // Voxel i of n along the axis holds (i + 0.5)/n, so the SPEC §2 trilinear sample at box
+  // coordinate q is q itself (for q in [0.5/n, 1 - 0.5/n]) and "sample > q0" is the half
+  // space q > q0; the negative side thresholds the reversed ramp 1 - q.
+  Dims dims{1, 1, 1};
+  (axis == 0 ? dims.x : axis == 1 ? dims.y : dims.z) = kRampVoxels;
+  std::vector<float> ramp(kRampVoxels);
+  for (std::size_t i = 0; i < kRampVoxels; ++i) {
+    const float q = static_cast<float>((static_cast<double>(i) + 0.5) / kRampVoxels);
+    ramp[i] = positive_side ? q : 1.0f - q;
+  }
+  const double q0 = 0.5 * (static_cast<double>(at) + 1.0);
+  Mask m = threshold(Volume::from_vector(dims, std::move(ramp)),
+                     static_cast<float>(positive_side ? q0 : 1.0 - q0));
+  m.leaves_.front().half_space = HalfSpace{axis, positive_side, at};
   return m;
 }
 
