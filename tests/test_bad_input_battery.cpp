@@ -256,7 +256,13 @@ std::vector<Case> battery() {
                .scene_what = "camera.focal_length"});
   c.push_back({.name = "rotation_not_orthonormal",
                .api = render_with([](Pass&, Camera& cam, int&, int&) { cam.rotation.m[0][0] = 2; }),
-               .api_argument = "camera.rotation"});
+               .api_argument = "camera.rotation",
+               .scene =
+                   [](json& s, Files&) {
+                     s["camera"].erase("rotate");
+                     s["camera"]["rotation"] = {{2, 0, 0}, {0, 1, 0}, {0, 0, 1}};
+                   },
+               .scene_what = "camera.rotation: must be orthonormal"});
   // --- illumination table --------------------------------------------------------------------
   c.push_back({.name = "g_outside_range",
                .api = [](Renderer&) { (void)volren::henyey_greenstein(4, 1.5f); },

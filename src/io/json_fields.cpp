@@ -2,15 +2,21 @@
 #include "io/json_fields.hpp"
 
 #include <cmath>
-#include <limits>
 #include <nlohmann/json.hpp>
 
+#include "volren/camera.hpp"
 #include "volren/error.hpp"
 
 namespace volren::json_fields {
 
 void fail(std::string_view path, const std::string& rule) {
   throw Error(ErrorCategory::invalid_argument, std::string(path), rule);
+}
+
+std::string rule_of(const Error& e) {
+  const std::string what = e.what();
+  const std::string prefix = e.argument() + ": ";
+  return what.rfind(prefix, 0) == 0 ? what.substr(prefix.size()) : what;
 }
 
 std::string member(std::string_view path, std::string_view key) {
@@ -79,7 +85,9 @@ double number(const json& j, std::string_view path) {
 
 float finite_float(const json& j, std::string_view path) {
   const double v = number(j, path);
-  if (std::abs(v) > std::numeric_limits<float>::max()) fail(path, "is outside the float range");
+  // Halfway between FLT_MAX and 2^128: from there on a double rounds to infinity as a float.
+  constexpr double kFloatOverflow = 0x1.ffffffp+127;
+  if (!(std::abs(v) < kFloatOverflow)) fail(path, "is outside the float range");
   return static_cast<float>(v);
 }
 
@@ -122,6 +130,30 @@ Vec3 vec3(const json& j, std::string_view path) {
   array_at(j, path, 3);
   return {finite_float(j[0], element(path, 0)), finite_float(j[1], element(path, 1)),
           finite_float(j[2], element(path, 2))};
+}
+
+Mat3 mat3(const json& j, std::string_view path) {
+  array_at(j, path, 3);
+  Mat3 m;
+  for (std::size_t r = 0; r < 3; ++r) {
+    const std::string row = element(path, r);
+    array_at(j[r], row, 3);
+    for (std::size_t c = 0; c < 3; ++c) m.m[r][c] = finite_float(j[r][c], element(row, c));
+  }
+  return m;
+}
+
+Mat3 rotate_list(const json& j, std::string_view path) {
+  array_at(j, path);
+  Camera c;
+  for (std::size_t i = 0; i < j.size(); ++i) {
+    const std::string at = element(path, i);
+    const json& r = j[i];
+    if (!r.is_array() || r.size() != 3) fail(at, "expected [a, b, c] in degrees, got " + r.dump());
+    c.rotate(number(r[0], element(at, 0)), number(r[1], element(at, 1)),
+             number(r[2], element(at, 2)));
+  }
+  return c.rotation;
 }
 
 float opacity_threshold(const json& j, std::string_view path) {

@@ -21,11 +21,17 @@
 #include "volren/pass.hpp"
 #include "volren/volume.hpp"
 
+namespace volren {
+class Error;
+}
+
 namespace volren::json_fields {
 
 using json = nlohmann::json;
 
 [[noreturn]] void fail(std::string_view path, const std::string& rule);
+/// The rule of an Error: its what() without the leading "argument: ".
+std::string rule_of(const Error& e);
 
 /// "path.key" ("key" at the root, where `path` is empty).
 std::string member(std::string_view path, std::string_view key);
@@ -48,8 +54,10 @@ const json& object_at(const json& j, std::string_view path);
 /// `j` itself, after checking that it is an array (of `size` elements unless `size` is 0).
 const json& array_at(const json& j, std::string_view path, std::size_t size = 0);
 
-double number(const json& j, std::string_view path);         ///< finite number
-float finite_float(const json& j, std::string_view path);    ///< finite, within the float range
+double number(const json& j, std::string_view path);  ///< finite number
+/// A finite number that rounds to a finite float (so FLT_MAX's shortest decimal, 3.4028235e38,
+/// which is slightly above FLT_MAX, reads as FLT_MAX).
+float finite_float(const json& j, std::string_view path);
 float positive_float(const json& j, std::string_view path);  ///< finite_float, > 0
 /// An integer in [lo, hi].
 std::int64_t integer(const json& j, std::string_view path, std::int64_t lo, std::int64_t hi);
@@ -57,6 +65,10 @@ bool boolean(const json& j, std::string_view path);
 std::string string_at(const json& j, std::string_view path);
 /// [x, y, z] of finite floats.
 Vec3 vec3(const json& j, std::string_view path);
+/// [[r0], [r1], [r2]]: a 3x3 matrix given as its rows of 3 finite floats (m[row][col]).
+Mat3 mat3(const json& j, std::string_view path);
+/// [[a, b, c], ...] in degrees: Camera::rotate(a, b, c) for each, in order, from the identity.
+Mat3 rotate_list(const json& j, std::string_view path);
 /// A float in (0, 1] (Pass::opacity_threshold).
 float opacity_threshold(const json& j, std::string_view path);
 /// {"emission": f, "absorption": f, "reflection": f}, each optional, onto `factors`.

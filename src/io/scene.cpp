@@ -90,23 +90,28 @@ std::vector<Light> parse_lights(const json& j, const std::string& path) {
 Camera parse_camera(const json& j) {
   const std::string path = "camera";
   object_at(j, path);
-  check_keys(j, path, {"focal_length", "distance", "x_offset", "rotate"});
+  check_keys(j, path, {"focal_length", "distance", "x_offset", "rotate", "rotation"});
   Camera camera;
   if (const json* v = find(j, "focal_length")) {
     camera.focal_length = positive_float(*v, "camera.focal_length");
   }
   if (const json* v = find(j, "distance")) camera.distance = finite_float(*v, "camera.distance");
   if (const json* v = find(j, "x_offset")) camera.x_offset = finite_float(*v, "camera.x_offset");
-  if (const json* v = find(j, "rotate")) {
-    array_at(*v, "camera.rotate");
-    for (std::size_t i = 0; i < v->size(); ++i) {
-      const std::string at = element("camera.rotate", i);
-      const json& r = (*v)[i];
-      if (!r.is_array() || r.size() != 3) {
-        fail(at, "expected [a, b, c] in degrees, got " + r.dump());
-      }
-      camera.rotate(number(r[0], element(at, 0)), number(r[1], element(at, 1)),
-                    number(r[2], element(at, 2)));
+  const json* rotate = find(j, "rotate");
+  const json* rotation = find(j, "rotation");
+  if (rotate != nullptr && rotation != nullptr) {
+    fail("camera.rotation", "give either \"rotate\" or \"rotation\", not both");
+  }
+  if (rotate != nullptr || rotation != nullptr) {
+    const std::string at = rotate != nullptr ? "camera.rotate" : "camera.rotation";
+    camera.rotation = rotate != nullptr ? json_fields::rotate_list(*rotate, at)
+                                        : json_fields::mat3(*rotation, at);
+    // Only the rotation can fail here (the other fields passed above); a long rotate list can
+    // drift from orthonormal in float, and the file would not read back once written.
+    try {
+      camera.validate();
+    } catch (const Error& e) {
+      fail(at, json_fields::rule_of(e));
     }
   }
   return camera;

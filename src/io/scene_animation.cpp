@@ -275,19 +275,6 @@ void parse_pass_key(const json& j, const std::string& path, int frame, const Pas
   }
 }
 
-Mat3 parse_rotate_list(const json& j, const std::string& path) {
-  array_at(j, path);
-  Camera c;
-  for (std::size_t i = 0; i < j.size(); ++i) {
-    const std::string at = element(path, i);
-    const json& r = j[i];
-    if (!r.is_array() || r.size() != 3) fail(at, "expected [a, b, c] in degrees, got " + r.dump());
-    c.rotate(number(r[0], element(at, 0)), number(r[1], element(at, 1)),
-             number(r[2], element(at, 2)));
-  }
-  return c.rotation;
-}
-
 Animation parse_animation(const json& j, const Scene& scene) {
   const std::string path = "animation";
   object_at(j, path);
@@ -331,11 +318,20 @@ Animation parse_animation(const json& j, const Scene& scene) {
     for (std::size_t k = 0; k < keys->size(); ++k) {
       const std::string at = element("animation.camera_keyframes", k);
       const json& key = object_at((*keys)[k], at);
-      check_keys(key, at, {"frame", "rotate", "distance", "focal_length"});
+      check_keys(key, at, {"frame", "rotate", "rotation", "distance", "focal_length"});
       const int frame = keyed_frame(key, at, a.frames, previous);
       previous = frame;
-      if (const json* r = find(key, "rotate")) {
-        a.camera.rotation.push_back({frame, parse_rotate_list(*r, member(at, "rotate"))});
+      const json* rotate = find(key, "rotate");
+      const json* rotation = find(key, "rotation");
+      if (rotate != nullptr && rotation != nullptr) {
+        fail(member(at, "rotation"), "give either \"rotate\" or \"rotation\", not both");
+      }
+      if (rotate != nullptr || rotation != nullptr) {
+        const std::string key_path = member(at, rotate != nullptr ? "rotate" : "rotation");
+        const Mat3 m = rotate != nullptr ? json_fields::rotate_list(*rotate, key_path)
+                                         : json_fields::mat3(*rotation, key_path);
+        (void)quat_from_matrix(m, key_path.c_str());  // a rotation: orthonormal, det +1
+        a.camera.rotation.push_back({frame, m});
       }
       if (const json* d = find(key, "distance")) {
         a.camera.distance.push_back({frame, finite_float(*d, member(at, "distance"))});
