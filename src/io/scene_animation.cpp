@@ -76,15 +76,21 @@ class MaskBuilder {
  public:
   MaskBuilder(const json& defs, const std::map<std::string, Volume>& volumes)
       : defs_(defs), volumes_(volumes) {}
+  /// For a pass's inline mask: names refer to the scene's masks, already built.
+  MaskBuilder(const json& no_definitions, const std::map<std::string, Mask>& built,
+              const std::map<std::string, Volume>& volumes)
+      : defs_(no_definitions), volumes_(volumes), built_(built) {}
 
   /// The named mask, built (once) from its definition.
   const Mask& named(const std::string& name, const std::string& ref_path) {
     if (const auto it = built_.find(name); it != built_.end()) return it->second;
     const auto def = defs_.find(name);
     if (def == defs_.end()) {
+      std::set<std::string> names;
+      for (const auto& item : defs_.items()) names.insert(item.key());
+      for (const auto& [n, mask] : built_) names.insert(n);
       std::string declared;
-      for (const auto& item : defs_.items())
-        declared += (declared.empty() ? "" : ", ") + item.key();
+      for (const std::string& n : names) declared += (declared.empty() ? "" : ", ") + n;
       fail(ref_path, "unknown mask \"" + name + "\" (declared: " +
                          (declared.empty() ? std::string("none") : declared) + ")");
     }
@@ -383,7 +389,7 @@ MaskedFactors parse_pass_mask(const json& j, const std::string& path,
     mf.mask = it->second;
   } else if (m.is_object()) {
     const json no_definitions = json::object();
-    MaskBuilder inline_builder(no_definitions, volumes);
+    MaskBuilder inline_builder(no_definitions, masks, volumes);
     mf.mask = inline_builder.expression(m, at);
   } else {
     fail(at, "expected a mask name or a mask object, " + got(m));

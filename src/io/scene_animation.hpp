@@ -25,7 +25,8 @@ inline constexpr std::string_view kExtensionKeys[] = {"masks", "stereo", "animat
 std::map<std::string, Mask> parse_masks(const nlohmann::json& j,
                                         const std::map<std::string, Volume>& volumes);
 
-/// A pass's "mask": {"mask": name | expression, "factors": {"emission": f, ...}} at `path`.
+/// A pass's "mask": {"mask": name | expression, "factors": {"emission": f, ...}} at `path`; the
+/// names in it refer to `masks`.
 MaskedFactors parse_pass_mask(const nlohmann::json& j, const std::string& path,
                               const std::map<std::string, Mask>& masks,
                               const std::map<std::string, Volume>& volumes);
