@@ -27,6 +27,7 @@ add_library(volren STATIC
   io/png.cpp
   io/raw.cpp
   io/scene.cpp
+  io/scene_file.cpp
   io/json_fields.cpp
   io/hdf5.cpp
   io/tiff.cpp

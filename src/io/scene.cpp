@@ -17,6 +17,7 @@
 
 #include "io/json_fields.hpp"
 #include "io/scene_animation.hpp"
+#include "io/scene_document.hpp"
 #include "io/volume_sources.hpp"
 #include "volren/error.hpp"
 #include "volren/formats.hpp"
@@ -142,24 +143,29 @@ class VolumeBuilder {
                      "; expected exactly one of: raw, constant, henyey_greenstein, phantom, "
                      "hdf5, tiff, nrrd, nifti");
     }
-    if (kind == "raw") return raw(path, j);
+    if (kind == "raw") return raw(name, path, j);
     if (io_detail::is_file_volume_kind(kind)) {
-      LoadedVolume loaded = io_detail::load_file_volume(j, path, base_dir_);
+      FileSource source;
+      LoadedVolume loaded = io_detail::load_file_volume(j, path, base_dir_, source);
       file_spacing_[name] = loaded.spacing;
       warnings_.insert(warnings_.end(), loaded.warnings.begin(), loaded.warnings.end());
+      sources_[name] = std::move(source);
       return loaded.volume;
     }
     if (kind == "constant") {
       check_keys(j, path, {"constant"}, "for a constant volume");
       const float v = finite_float(j["constant"], member(path, "constant"));
+      sources_[name] = ConstantSource{v};
       return Volume::constant(v);
     }
-    if (kind == "henyey_greenstein") return henyey_greenstein_table(path, j);
-    return phantom(path, j);
+    if (kind == "henyey_greenstein") return henyey_greenstein_table(name, path, j);
+    return phantom(name, path, j);
   }
 
+  std::map<std::string, VolumeSource> take_sources() { return std::move(sources_); }
+
  private:
-  Volume raw(const std::string& path, const json& j) {
+  Volume raw(const std::string& name, const std::string& path, const json& j) {
     check_keys(j, path, {"raw", "dims", "type", "endian"}, "for a raw volume");
     const std::string file_path = member(path, "raw");
     const std::string file = string_at(j["raw"], file_path);
@@ -175,10 +181,12 @@ class VolumeBuilder {
     }
     fs::path p(file);
     if (p.is_relative()) p = base_dir_ / p;
-    return at_path(file_path, [&] { return read_raw(p, dims, type, endian); });
+    Volume v = at_path(file_path, [&] { return read_raw(p, dims, type, endian); });
+    sources_[name] = RawSource{file, dims, type, endian};
+    return v;
   }
 
-  Volume henyey_greenstein_table(const std::string& path, const json& j) {
+  Volume henyey_greenstein_table(const std::string& name, const std::string& path, const json& j) {
     check_keys(j, path, {"henyey_greenstein"}, "for a henyey_greenstein volume");
     const std::string at = member(path, "henyey_greenstein");
     const json& hg = object_at(j["henyey_greenstein"], at);
@@ -199,11 +207,14 @@ class VolumeBuilder {
         fail(member(at, "convention"), "must be \"original\" or \"physical\", got \"" + c + "\"");
       }
     }
-    return at_path(
+    Volume v = at_path(
         at, [&] { return physical ? henyey_greenstein_physical(n, g) : henyey_greenstein(n, g); });
+    sources_[name] =
+        HenyeyGreensteinSource{n, g, physical ? HgConvention::physical : HgConvention::original};
+    return v;
   }
 
-  Volume phantom(const std::string& path, const json& j) {
+  Volume phantom(const std::string& name, const std::string& path, const json& j) {
     check_keys(j, path, {"phantom"}, "for a phantom volume");
     const std::string at = member(path, "phantom");
     const json& ph = object_at(j["phantom"], at);
@@ -224,10 +235,14 @@ class VolumeBuilder {
     if (it == phantoms_.end()) {
       it = phantoms_.emplace(key, at_path(at, [&] { return make_phantom(options); })).first;
     }
-    return channel == "anatomy" ? it->second.anatomy : it->second.expression;
+    const bool anatomy = channel == "anatomy";
+    sources_[name] = PhantomSource{anatomy ? PhantomChannel::anatomy : PhantomChannel::expression,
+                                   options.dims, options.seed};
+    return anatomy ? it->second.anatomy : it->second.expression;
   }
 
   fs::path base_dir_;
+  std::map<std::string, VolumeSource> sources_;
   std::map<PhantomKey, Phantom> phantoms_;
 
  public:
@@ -359,10 +374,11 @@ class DuplicateKeyCheck {
 
 }  // namespace
 
-Scene parse_scene(std::string_view json_text, const fs::path& base_dir) {
-  json root;
+namespace scene_detail {
+
+json parse_document(std::string_view json_text) {
   try {
-    root = json::parse(json_text.begin(), json_text.end(), DuplicateKeyCheck{});
+    return json::parse(json_text.begin(), json_text.end(), DuplicateKeyCheck{});
   } catch (const json::exception& e) {
     // parse_error, and out_of_range for numbers beyond double ("1e400"; found by fuzz_scene).
     // Drop nlohmann's "[json.exception.parse_error.101] " prefix; keep line and column.
@@ -373,7 +389,9 @@ Scene parse_scene(std::string_view json_text, const fs::path& base_dir) {
     }
     fail("scene", "invalid JSON: " + what);
   }
+}
 
+Scene build_scene(const json& root, const fs::path& base_dir) {
   object_at(root, "scene");
   // "masks", "stereo", "animation", "output", "variants": src/io/scene_animation.cpp.
   check_keys(root, "",
@@ -405,7 +423,7 @@ Scene parse_scene(std::string_view json_text, const fs::path& base_dir) {
   }
 
   if (const json* v = find(root, "masks")) {
-    scene.masks = scene_detail::parse_masks(*v, scene.volumes);
+    scene.masks = parse_masks(*v, scene.volumes);
   }
 
   const json& passes = array_at(require(root, "", "passes"), "passes");
@@ -421,9 +439,16 @@ Scene parse_scene(std::string_view json_text, const fs::path& base_dir) {
       }
     }
   }
+  scene.sources = builder.take_sources();
   scene.warnings = std::move(builder.warnings());
-  scene_detail::parse_scene_extensions(root, scene);
+  parse_scene_extensions(root, scene);
   return scene;
+}
+
+}  // namespace scene_detail
+
+Scene parse_scene(std::string_view json_text, const fs::path& base_dir) {
+  return scene_detail::build_scene(scene_detail::parse_document(json_text), base_dir);
 }
 
 Scene load_scene(const fs::path& path) {

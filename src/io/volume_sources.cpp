@@ -13,6 +13,7 @@
 #include "io/atomic_file.hpp"
 #include "io/json_fields.hpp"
 #include "volren/error.hpp"
+#include "volren/scene.hpp"
 
 namespace volren::io_detail {
 
@@ -121,9 +122,8 @@ Dims dims_value(const json& j, const std::string& path) {
 }
 
 LoadedVolume read_entry(std::string_view kind, const fs::path& file, const json& j,
-                        const std::string& path) {
+                        const std::string& path, std::string& dataset) {
   if (kind == "hdf5") {
-    std::string dataset;
     if (const auto it = j.find("dataset"); it != j.end()) {
       dataset = string_at(*it, member(path, "dataset"));
       if (dataset.empty()) fail(member(path, "dataset"), "dataset name is empty");
@@ -155,7 +155,8 @@ bool is_file_volume_kind(std::string_view key) {
   return false;
 }
 
-LoadedVolume load_file_volume(const json& j, const std::string& path, const fs::path& base_dir) {
+LoadedVolume load_file_volume(const json& j, const std::string& path, const fs::path& base_dir,
+                              FileSource& source) {
   std::string_view kind;
   for (std::string_view k : kFileVolumeKinds) {
     if (j.contains(k)) kind = k;
@@ -182,8 +183,9 @@ LoadedVolume load_file_volume(const json& j, const std::string& path, const fs::
   if (file.is_relative()) file = base_dir / file;
 
   LoadedVolume loaded;
+  std::string dataset;
   try {
-    loaded = read_entry(kind, file, j, path);
+    loaded = read_entry(kind, file, j, path, dataset);
   } catch (const Error& e) {
     // Keep errors that already name a key of this entry; otherwise prefix the key path.
     if (e.argument().rfind(path, 0) == 0) throw;
@@ -193,6 +195,13 @@ LoadedVolume load_file_volume(const json& j, const std::string& path, const fs::
     fail(member(path, "dims"), file.string() + " has dims " + dims_text(loaded.volume.dims()) +
                                    " (x, y, z), but the scene says " + dims_text(*expected));
   }
+  source.format = kind == "hdf5"   ? FileFormat::hdf5
+                  : kind == "tiff" ? FileFormat::tiff
+                  : kind == "nrrd" ? FileFormat::nrrd
+                                   : FileFormat::nifti;
+  source.file = name;
+  source.dataset = std::move(dataset);
+  source.dims = expected;
   return loaded;
 }
 

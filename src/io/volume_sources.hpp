@@ -16,6 +16,10 @@
 #include "volren/limits.hpp"
 #include "volren/volume.hpp"
 
+namespace volren {
+struct FileSource;
+}
+
 namespace volren::io_detail {
 
 /// Scene-file volume kinds handled here: {"hdf5": file, "dataset": name}, {"tiff": file},
@@ -24,10 +28,11 @@ inline constexpr std::string_view kFileVolumeKinds[] = {"hdf5", "tiff", "nrrd", 
 bool is_file_volume_kind(std::string_view key);
 
 /// Loads the entry `j` (an object holding exactly one of kFileVolumeKinds) found at key path
-/// `path` ("volumes.brain"). Relative file names resolve against `base_dir`. Errors name the
-/// key path and the file.
+/// `path` ("volumes.brain") and sets `source` to what the entry says (with the HDF5 dataset
+/// that was read). Relative file names resolve against `base_dir`. Errors name the key path and
+/// the file.
 LoadedVolume load_file_volume(const nlohmann::json& j, const std::string& path,
-                              const std::filesystem::path& base_dir);
+                              const std::filesystem::path& base_dir, FileSource& source);
 
 /// Output through libraries that open files by name (libhdf5, libtiff, teem): they write
 /// temporary(), a name next to the target that keeps its extension (libraries pick compression
