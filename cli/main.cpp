@@ -19,7 +19,6 @@
 #include <filesystem>
 #include <iostream>
 #include <limits>
-#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <vector>
@@ -27,6 +26,7 @@
 #include "commands_io.hpp"
 #include "render_command.hpp"
 #include "volren/error.hpp"
+#include "volren/illumination.hpp"
 #include "volren/io.hpp"
 #include "volren/limits.hpp"
 #include "volren/phantom.hpp"
@@ -47,104 +47,51 @@ struct PhantomArgs {
   bool verbose = false;
 };
 
-double round3(double v) { return std::round(v * 1000.0) / 1000.0; }
-
-nlohmann::ordered_json vec_json(volren::Vec3 v) {
-  return nlohmann::ordered_json::array({round3(v.x), round3(v.y), round3(v.z)});
-}
-
-// One line with ", " and ": " separators, as the examples in SPEC §14 are written.
-std::string inline_json(const nlohmann::ordered_json& j) {
-  if (j.is_primitive()) return j.dump();
-  std::string out = j.is_object() ? "{" : "[";
-  std::size_t i = 0;
-  for (const auto& [key, value] : j.items()) {
-    if (i++ > 0) out += ", ";
-    if (j.is_object()) out += nlohmann::ordered_json(key).dump() + ": ";
-    out += inline_json(value);
-  }
-  return out + (j.is_object() ? "}" : "]");
-}
-
-// Like dump(2), but anything that fits on one line (dims, colours, rotations) stays there.
-// `column` is where the value starts on its line.
-void write_json(const nlohmann::ordered_json& j, std::size_t indent, std::size_t column,
-                std::string& out) {
-  constexpr std::size_t kWidth = 100;
-  const std::string flat = inline_json(j);
-  if (j.is_primitive() || column + flat.size() <= kWidth) {
-    out += flat;
-    return;
-  }
-  const std::string pad(indent + 2, ' ');
-  out += j.is_object() ? "{\n" : "[\n";
-  std::size_t i = 0;
-  for (const auto& [key, value] : j.items()) {
-    const std::string lead =
-        pad + (j.is_object() ? nlohmann::ordered_json(key).dump() + ": " : std::string());
-    out += lead;
-    write_json(value, indent + 2, lead.size(), out);
-    out += ++i < j.size() ? ",\n" : "\n";
-  }
-  out += std::string(indent, ' ') + (j.is_object() ? "}" : "]");
-}
-
-// The SPEC §13 case-study settings applied to the generated volumes.
-std::string phantom_scene_json(const volren::Phantom& phantom, const std::string& anatomy_file,
-                               const std::string& expression_file) {
-  using nlohmann::ordered_json;
+// The SPEC §13 case-study settings applied to the generated volumes, which the scene names by
+// the raw files they are written to.
+volren::Scene phantom_scene(const volren::Phantom& phantom, const std::string& anatomy_file,
+                            const std::string& expression_file) {
   const volren::Dims d = phantom.anatomy.dims();
+  volren::Scene scene;
   // The paper renders its 800 x 500 x 500 volumes at 800 x 500 pixels: keep that ratio of
   // pixels to voxels along x.
   const double scale = static_cast<double>(d.x) / 800.0;
-  const long width = std::max(1L, std::lround(800.0 * scale));
-  const long height = std::max(1L, std::lround(500.0 * scale));
+  scene.width = static_cast<int>(std::max(1L, std::lround(800.0 * scale)));
+  scene.height = static_cast<int>(std::max(1L, std::lround(500.0 * scale)));
+  scene.camera.rotate(90, 0, 0).rotate(-15, 15, 15);
 
   // One white light above and to the left of the eye, so the side facing the camera is lit
-  // and the gradients show as shading.
-  volren::Camera camera;
-  camera.rotate(90, 0, 0).rotate(-15, 15, 15);
-  const volren::Vec3 up = -camera.rotation.column(1);  // image rows grow along +y^
-  const volren::Vec3 left = -camera.rotation.column(0);
-  const volren::Vec3 light = camera.eye() + 4.0f * up + 2.0f * left;
+  // and the gradients show as shading. Three decimals keep the file readable.
+  const volren::Vec3 up = -scene.camera.rotation.column(1);  // image rows grow along +y^
+  const volren::Vec3 left = -scene.camera.rotation.column(0);
+  const volren::Vec3 p = scene.camera.eye() + 4.0f * up + 2.0f * left;
+  const auto mm = [](float v) { return static_cast<float>(std::round(v * 1000.0) / 1000.0); };
+  const volren::Light light{{mm(p.x), mm(p.y), mm(p.z)}, {1.0f, 1.0f, 1.0f}};
 
-  const auto raw_entry = [&](const std::string& file) {
-    return ordered_json{{"raw", file},
-                        {"dims", {d.x, d.y, d.z}},
-                        {"type", volren::to_string(phantom.anatomy.type())},
-                        {"endian", "little"}};
-  };
-  ordered_json pass_common{{"reflection", "one"},
-                           {"illumination", "hg"},
-                           {"opacity_threshold", 0.95},
-                           {"element_size", vec_json(phantom.element_size_um)},
-                           {"gradient", "on_the_fly"}};
-  ordered_json anatomy_pass{{"emission", "anatomy"}, {"absorption", "anatomy"}};
-  anatomy_pass.update(pass_common);
-  anatomy_pass["color"] = {1, 1, 1};
-  ordered_json expression_pass{{"emission", "expression"}, {"absorption", "expression"}};
-  expression_pass.update(pass_common);
-  expression_pass["color"] = {0.2, 1.0, 0.3};  // the paper's structure channel is green
+  const volren::Volume one = volren::Volume::constant(1.0f);
+  const volren::Volume hg = volren::henyey_greenstein(64, 0.8f);
+  scene.volumes = {
+      {"anatomy", phantom.anatomy}, {"expression", phantom.expression}, {"one", one}, {"hg", hg}};
+  const volren::SampleType type = phantom.anatomy.type();
+  scene.sources = {
+      {"anatomy", volren::RawSource{anatomy_file, d, type, volren::Endian::little}},
+      {"expression", volren::RawSource{expression_file, d, type, volren::Endian::little}},
+      {"one", volren::ConstantSource{1.0f}},
+      {"hg", volren::HenyeyGreensteinSource{64, 0.8f, volren::HgConvention::original}}};
 
-  ordered_json scene{
-      {"image", {{"width", width}, {"height", height}}},
-      {"backend", "auto"},
-      {"camera",
-       {{"focal_length", 3.0},
-        {"distance", 6.0},
-        {"x_offset", 0.0},
-        {"rotate", {{90, 0, 0}, {-15, 15, 15}}}}},
-      {"lights", {{{"position", vec_json(light)}, {"color", {1, 1, 1}}}}},
-      {"volumes",
-       {{"anatomy", raw_entry(anatomy_file)},
-        {"expression", raw_entry(expression_file)},
-        {"one", {{"constant", 1.0}}},
-        {"hg", {{"henyey_greenstein", {{"size", 64}, {"g", 0.8}}}}}}},
-      {"passes", {anatomy_pass, expression_pass}},
-  };
-  std::string text;
-  write_json(scene, 0, 0, text);
-  return text + "\n";
+  volren::Pass common;
+  common.reflection = one;
+  common.illumination = hg;
+  common.opacity_threshold = 0.95f;
+  common.element_size = phantom.element_size_um;
+  common.lights = {light};
+  volren::Pass anatomy = common;
+  anatomy.emission = anatomy.absorption = phantom.anatomy;
+  volren::Pass expression = common;
+  expression.emission = expression.absorption = phantom.expression;
+  expression.color = {0.2f, 1.0f, 0.3f};  // the paper's structure channel is green
+  scene.passes = {anatomy, expression};
+  return scene;
 }
 
 int run_phantom(const PhantomArgs& args) {
@@ -173,7 +120,7 @@ int run_phantom(const PhantomArgs& args) {
   volren::write_raw(dir / anatomy_file, phantom.anatomy);
   volren::write_raw(dir / expression_file, phantom.expression);
   const fs::path scene_path = dir / (stem + ".json");
-  volren::write_text_file(scene_path, phantom_scene_json(phantom, anatomy_file, expression_file));
+  volren::save_scene(scene_path, phantom_scene(phantom, anatomy_file, expression_file));
   if (args.verbose) {
     std::cerr << "volren: phantom " << options.dims.x << "x" << options.dims.y << "x"
               << options.dims.z << " (seed " << options.seed << ") generated in " << seconds

@@ -1,17 +1,22 @@
-// libFuzzer target: scene files (SPEC §14) through volren::parse_scene, then a tiny render.
+// libFuzzer target: scene files (SPEC §14) through volren::parse_scene, then the writer, then a
+// tiny render.
 //
 // The base directory holds a few small volume files (fixtures() and LLVMFuzzerInitialize) so
-// that seeds and mutants can reference real files. Every scene that parses is rendered on the CPU at no more than
-// 8 x 8 pixels, which drives validation (SPEC §12) and the integrator with whatever numbers
-// the fuzzer invents. Invariant: with no negative absorption anywhere, each pixel's alpha is
-// finite and in [0, number of passes] (each pass composites to at most 1).
+// that seeds and mutants can reference real files. Invariants: every scene that parses is
+// written by scene_to_json, and the text parses back into an equal scene
+// (tests/support/scene_compare.hpp) that writes the same text again. Every scene that parses is
+// rendered on the CPU at no more than 8 x 8 pixels, which drives validation (SPEC §12) and the
+// integrator with whatever numbers the fuzzer invents; with no negative absorption anywhere, each
+// pixel's alpha is finite and in [0, number of passes] (each pass composites to at most 1).
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <string>
 #include <string_view>
 #include <vector>
 
+#include "../tests/support/scene_compare.hpp"
 #include "fuzz_support.hpp"
 #include "volren/error.hpp"
 #include "volren/formats.hpp"
@@ -57,11 +62,39 @@ bool has_negative_absorption(const volren::Scene& scene) {
   return false;
 }
 
+/// Write, parse, compare, write again.
+void check_round_trip(const volren::Scene& scene) {
+  std::string text;
+  try {
+    text = volren::scene_to_json(scene);
+  } catch (const volren::Error& e) {
+    std::fprintf(stderr, "%s\n", e.what());
+    volren::fuzz::invariant_failed("a scene that parses cannot be written");
+  }
+  volren::Scene again;
+  try {
+    again = volren::parse_scene(text, volren::fuzz::scratch_dir());
+  } catch (const volren::Error& e) {
+    // Both scenes' volumes are held at once: the second may pass the fuzzing memory limit.
+    if (e.category() == volren::ErrorCategory::out_of_host_memory) return;
+    std::fprintf(stderr, "%s\n%s", e.what(), text.c_str());
+    volren::fuzz::invariant_failed("a written scene does not parse");
+  }
+  if (const std::string d = volren::test::scene_difference(scene, again); !d.empty()) {
+    std::fprintf(stderr, "%s\n%s", d.c_str(), text.c_str());
+    volren::fuzz::invariant_failed("a written scene parses into a different scene");
+  }
+  if (volren::scene_to_json(again) != text) {
+    volren::fuzz::invariant_failed("a written scene, parsed and written again, differs");
+  }
+}
+
 }  // namespace
 
 extern "C" int LLVMFuzzerInitialize(int*, char***) {
   volren::fuzz::initialize();
-  for (const Fixture& f : fixtures()) volren::fuzz::write_file(f.name, f.bytes.data(), f.bytes.size());
+  for (const Fixture& f : fixtures())
+    volren::fuzz::write_file(f.name, f.bytes.data(), f.bytes.size());
   // The file formats' scene entries ({"nrrd": ...}, ...) where the build has them.
   const auto& dir = volren::fuzz::scratch_dir();
   std::vector<float> ramp(2 * 2 * 2);
@@ -82,6 +115,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   } catch (const volren::Error&) {
     return 0;
   }
+
+  check_round_trip(scene);
 
   volren::RendererOptions options;
   options.backend = volren::Backend::cpu;

@@ -28,6 +28,8 @@ add_library(volren STATIC
   io/raw.cpp
   io/scene.cpp
   io/scene_file.cpp
+  io/scene_writer.cpp
+  io/json_text.cpp
   io/json_fields.cpp
   io/hdf5.cpp
   io/tiff.cpp

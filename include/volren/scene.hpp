@@ -1,5 +1,5 @@
 // Scene files (SPEC §14): a JSON description of image size, backend, camera, volumes and passes,
-// read by SceneFile, load_scene and parse_scene.
+// read (SceneFile, load_scene, parse_scene) and written (scene_to_json, save_scene).
 //
 // Every key not in SPEC §14 or docs/parameters.md is an error, and every error is volren::Error
 // whose argument is the key path, e.g. "passes[1].factors.emission" or "volumes.brain.dims"
@@ -152,5 +152,20 @@ Scene load_scene(const std::filesystem::path& path);
 
 /// Parses scene JSON text (no variant); relative paths resolve against `base_dir`.
 Scene parse_scene(std::string_view json_text, const std::filesystem::path& base_dir);
+
+/// The scene as scene-file JSON that parse_scene reads back into an equal Scene: volumes from
+/// `sources`, masks as expressions (by name where a named mask is meant), lights at the top level
+/// when every pass has the same, keyframe tracks as per-frame keyframes, camera rotations as
+/// matrices, floats as the shortest decimals that read back as the same floats. A value is
+/// written as it is (the parser checks it when the file is read), except what a file cannot
+/// hold: a volume without a source or outside `volumes`, a threshold mask over such a volume,
+/// a non-finite number, more than one mask in a pass, Pass::allow_nonfinite. Those throw
+/// Error(invalid_argument) naming the key path ("volumes.NAME", "passes[0].mask").
+/// Variants and warnings are not written.
+std::string scene_to_json(const Scene& scene);
+
+/// Writes scene_to_json(scene) to `path` atomically (write_text_file). File names in `sources`
+/// are written as they are: relative ones resolve against the directory of `path`.
+void save_scene(const std::filesystem::path& path, const Scene& scene);
 
 }  // namespace volren
