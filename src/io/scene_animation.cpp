@@ -45,11 +45,6 @@ using json_fields::volume_ref;
 
 // --- masks ---
 
-/// A half-space as a ramp volume: voxel i of n along the axis holds (i + 0.5)/n, so the SPEC §2
-/// trilinear sample at box coordinate q is q itself (for q in [0.5/n, 1 - 0.5/n]) and
-/// "sample > q0" is the half-space q > q0.
-constexpr std::size_t kRampVoxels = 256;
-
 Mask half_space(const json& j, const std::string& path) {
   object_at(j, path);
   check_keys(j, path, {"axis", "side", "at"});
@@ -66,38 +61,36 @@ Mask half_space(const json& j, const std::string& path) {
     }
     positive = side == "+";
   }
-  double at = 0.0;
+  float at = 0.0f;
   if (const json* a = find(j, "at")) {
-    at = number(*a, member(path, "at"));
-    if (at < -1.0 || at > 1.0) {
+    const double v = number(*a, member(path, "at"));
+    if (v < -1.0 || v > 1.0) {
       fail(member(path, "at"), "is in box units and must be in [-1, 1], got " + a->dump());
     }
+    at = static_cast<float>(v);
   }
-  Dims dims{1, 1, 1};
-  (axis == "x" ? dims.x : axis == "y" ? dims.y : dims.z) = kRampVoxels;
-  std::vector<float> ramp(kRampVoxels);
-  for (std::size_t i = 0; i < kRampVoxels; ++i) {
-    const float q = static_cast<float>((static_cast<double>(i) + 0.5) / kRampVoxels);
-    ramp[i] = positive ? q : 1.0f - q;
-  }
-  const double q0 = 0.5 * (at + 1.0);
-  return Mask::threshold(Volume::from_vector(dims, std::move(ramp)),
-                         static_cast<float>(positive ? q0 : 1.0 - q0));
+  return Mask::half_space(axis == "x" ? 0 : axis == "y" ? 1 : 2, positive, at);
 }
 
 class MaskBuilder {
  public:
   MaskBuilder(const json& defs, const std::map<std::string, Volume>& volumes)
       : defs_(defs), volumes_(volumes) {}
+  /// For a pass's inline mask: names refer to the scene's masks, already built.
+  MaskBuilder(const json& no_definitions, const std::map<std::string, Mask>& built,
+              const std::map<std::string, Volume>& volumes)
+      : defs_(no_definitions), volumes_(volumes), built_(built) {}
 
   /// The named mask, built (once) from its definition.
   const Mask& named(const std::string& name, const std::string& ref_path) {
     if (const auto it = built_.find(name); it != built_.end()) return it->second;
     const auto def = defs_.find(name);
     if (def == defs_.end()) {
+      std::set<std::string> names;
+      for (const auto& item : defs_.items()) names.insert(item.key());
+      for (const auto& [n, mask] : built_) names.insert(n);
       std::string declared;
-      for (const auto& item : defs_.items())
-        declared += (declared.empty() ? "" : ", ") + item.key();
+      for (const std::string& n : names) declared += (declared.empty() ? "" : ", ") + n;
       fail(ref_path, "unknown mask \"" + name + "\" (declared: " +
                          (declared.empty() ? std::string("none") : declared) + ")");
     }
@@ -288,19 +281,6 @@ void parse_pass_key(const json& j, const std::string& path, int frame, const Pas
   }
 }
 
-Mat3 parse_rotate_list(const json& j, const std::string& path) {
-  array_at(j, path);
-  Camera c;
-  for (std::size_t i = 0; i < j.size(); ++i) {
-    const std::string at = element(path, i);
-    const json& r = j[i];
-    if (!r.is_array() || r.size() != 3) fail(at, "expected [a, b, c] in degrees, got " + r.dump());
-    c.rotate(number(r[0], element(at, 0)), number(r[1], element(at, 1)),
-             number(r[2], element(at, 2)));
-  }
-  return c.rotation;
-}
-
 Animation parse_animation(const json& j, const Scene& scene) {
   const std::string path = "animation";
   object_at(j, path);
@@ -344,11 +324,20 @@ Animation parse_animation(const json& j, const Scene& scene) {
     for (std::size_t k = 0; k < keys->size(); ++k) {
       const std::string at = element("animation.camera_keyframes", k);
       const json& key = object_at((*keys)[k], at);
-      check_keys(key, at, {"frame", "rotate", "distance", "focal_length"});
+      check_keys(key, at, {"frame", "rotate", "rotation", "distance", "focal_length"});
       const int frame = keyed_frame(key, at, a.frames, previous);
       previous = frame;
-      if (const json* r = find(key, "rotate")) {
-        a.camera.rotation.push_back({frame, parse_rotate_list(*r, member(at, "rotate"))});
+      const json* rotate = find(key, "rotate");
+      const json* rotation = find(key, "rotation");
+      if (rotate != nullptr && rotation != nullptr) {
+        fail(member(at, "rotation"), "give either \"rotate\" or \"rotation\", not both");
+      }
+      if (rotate != nullptr || rotation != nullptr) {
+        const std::string key_path = member(at, rotate != nullptr ? "rotate" : "rotation");
+        const Mat3 m = rotate != nullptr ? json_fields::rotate_list(*rotate, key_path)
+                                         : json_fields::mat3(*rotation, key_path);
+        (void)quat_from_matrix(m, key_path.c_str());  // a rotation: orthonormal, det +1
+        a.camera.rotation.push_back({frame, m});
       }
       if (const json* d = find(key, "distance")) {
         a.camera.distance.push_back({frame, finite_float(*d, member(at, "distance"))});
@@ -400,7 +389,7 @@ MaskedFactors parse_pass_mask(const json& j, const std::string& path,
     mf.mask = it->second;
   } else if (m.is_object()) {
     const json no_definitions = json::object();
-    MaskBuilder inline_builder(no_definitions, volumes);
+    MaskBuilder inline_builder(no_definitions, masks, volumes);
     mf.mask = inline_builder.expression(m, at);
   } else {
     fail(at, "expected a mask name or a mask object, " + got(m));
