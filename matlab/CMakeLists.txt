@@ -14,6 +14,7 @@ set(VOLREN_MEX_SOURCES
     ${CMAKE_CURRENT_SOURCE_DIR}/src/mex_main.cpp
     ${CMAKE_CURRENT_SOURCE_DIR}/src/mex_args.cpp
     ${CMAKE_CURRENT_SOURCE_DIR}/src/mex_render.cpp
+    ${CMAKE_CURRENT_SOURCE_DIR}/src/mex_scenes.cpp
     ${CMAKE_CURRENT_SOURCE_DIR}/src/mex_volumes.cpp
     ${CMAKE_CURRENT_SOURCE_DIR}/src/mex_files.cpp)
 set(VOLREN_MEX_HEADERS
@@ -64,6 +65,9 @@ if(VOLREN_BUILD_TESTS AND VOLREN_OCTAVE_CLI AND VOLREN_MKOCTFILE)
   set(_env "VOLREN_TEST_BINARY_DIR=${CMAKE_CURRENT_BINARY_DIR}")
   if(TARGET volren_cli)
     list(APPEND _env "VOLREN_CLI=$<TARGET_FILE:volren_cli>")
+  endif()
+  if(TARGET volren_render_frames)
+    list(APPEND _env "VOLREN_RENDER_FRAMES=$<TARGET_FILE:volren_render_frames>")
   endif()
 
   # One ctest per test file: test() runs its %! blocks; the exit code says whether all passed.

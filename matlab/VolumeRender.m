@@ -60,6 +60,8 @@ classdef VolumeRender < handle
     %     resetGradientVolumes - back to on-the-fly gradients
     %     normalizeImage       - (static) scale an image to [0, 1]
     %     normalizeSequence    - (static) scale an image sequence to [0, 1]
+    %     renderSceneFile      - (static) render a JSON scene file: its animation,
+    %                            variants and output options, or a movie file
     %
     %   Example:
     %     data = h5read(file, '/anatomy/average_brain');
@@ -635,32 +637,95 @@ classdef VolumeRender < handle
             end
             img = VolumeRender.normalizeRange(img, minValue, maxValue);
         end
+
+        function varargout = renderSceneFile(file, varargin)
+            % renderSceneFile  Render a JSON scene file (SPEC §14) with its animation and variants.
+            %   [frames, alpha, info] = VolumeRender.renderSceneFile(file) renders every
+            %   frame of the scene (one for a scene without "animation"): frames is
+            %   H x W x 3 x N single, finished per the scene's "output" (normalized as a
+            %   sequence by default for a movie, sqrt, complement), alpha H x W x N.
+            %   info = VolumeRender.renderSceneFile(file, 'Output', 'movie.mp4') writes a
+            %   movie (.mp4 or a PNG pattern such as 'frames_%04d.png') or an image (.png,
+            %   .npy) instead, as the command line's volren render does.
+            %   Options ('Name', value):
+            %     'Variant' - one of the scene's "variants" ('none' for none); default: the
+            %                 scene's 'cuda' variant when rendering on CUDA, else none
+            %     'Backend' - 'auto' | 'cuda' | 'cpu'; default: the scene's "backend"
+            %     'Frames'  - [first last], 1-based and inclusive (frames 1 .. N)
+            %     'Frame'   - the frame of an image output (1-based) [1]
+            %     'Output'  - a file to write instead of returning the frames
+            %   info: frames delivered, first and last (1-based), the sequence strategy and
+            %   range, seconds, files written, the variant applied.
+            %   The command line, this method and C++ programs render scene files through
+            %   the same library calls, so the frames are the same.
+            if nargin < 1 || ~ischar(file)
+                error('volren:invalidArgument', 'renderSceneFile: file must be a file name');
+            end
+            if mod(numel(varargin), 2) ~= 0
+                error('volren:invalidArgument', ...
+                      'renderSceneFile: options come as ''Name'', value pairs');
+            end
+            opts = struct();
+            for k = 1:2:numel(varargin)
+                name = varargin{k};
+                value = varargin{k + 1};
+                if ~ischar(name)
+                    error('volren:invalidArgument', 'renderSceneFile: option names are text');
+                end
+                switch lower(name)
+                    case 'variant'
+                        opts.variant = char(value);
+                    case 'backend'
+                        opts.backend = char(value);
+                    case 'output'
+                        opts.output = char(value);
+                    case 'frames'
+                        if ~isnumeric(value) || numel(value) ~= 2 || any(value ~= round(value))
+                            error('volren:invalidArgument', ...
+                                  'renderSceneFile: Frames must be [first last] (1-based)');
+                        end
+                        opts.frames = double([value(1) - 1, value(2)]);
+                    case 'frame'
+                        if ~isnumeric(value) || ~isscalar(value) || value ~= round(value)
+                            error('volren:invalidArgument', ...
+                                  'renderSceneFile: Frame must be one integer (1-based)');
+                        end
+                        opts.frame = double(value) - 1;
+                    otherwise
+                        error('volren:invalidArgument', ...
+                              'renderSceneFile: unknown option ''%s''', name);
+                end
+            end
+            if isfield(opts, 'output')
+                varargout{1} = VolumeRender.oneBasedInfo( ...
+                    volren_mex('renderSceneFile', file, opts));
+                return;
+            end
+            [frames, alpha, info] = volren_mex('renderSceneFile', file, opts);
+            varargout = {frames, alpha, VolumeRender.oneBasedInfo(info)};
+            varargout = varargout(1:max(1, nargout));
+        end
     end
 
     methods (Static, Hidden = true)
         function out = normalizeRange(x, m, M)
+            % The SPEC §9 rule itself is the library's (volren::apply_range), through the MEX.
             if ~isfloat(x)
                 x = double(x);
             end
-            if isempty(m)
-                m = min(x(:));
+            for v = {m, M}
+                if ~isempty(v{1}) && (~isnumeric(v{1}) || ~isscalar(v{1}) ...
+                                      || ~isreal(v{1}) || ~isfinite(v{1}))
+                    error('volren:invalidArgument', ...
+                          'normalize: minValue and maxValue must be finite scalars');
+                end
             end
-            if isempty(M)
-                M = max(x(:));
-            end
-            m = double(m);
-            M = double(M);
-            if ~isscalar(m) || ~isscalar(M) || ~isfinite(m) || ~isfinite(M)
-                error('volren:invalidArgument', ...
-                      'normalize: minValue and maxValue must be finite scalars');
-            end
-            if M == m
-                out = zeros(size(x), class(x));
-            elseif m >= 0
-                out = x / cast(M, class(x));
-            else
-                out = (x - cast(m, class(x))) / cast(M - m, class(x));
-            end
+            out = volren_mex('normalize', x, double(m), double(M));
+        end
+
+        function info = oneBasedInfo(info)
+            % The MEX counts frames from 0, last excluded; MATLAB users from 1, inclusive.
+            info.first = info.first + 1;
         end
 
         function R = rotationFromAngles(angles)

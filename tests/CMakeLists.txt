@@ -19,6 +19,12 @@ if(TARGET volren_cli)
 endif()
 gtest_discover_tests(volren_tests PROPERTIES LABELS cpu DISCOVERY_TIMEOUT 60)
 
+# Frames of a scene file through the C++ API, as .npy files: what the MATLAB toolbox's tests
+# compare the MEX file's frames with (matlab/tests/test_render_scene_file.m).
+add_executable(volren_render_frames tools/render_frames.cpp)
+target_compile_options(volren_render_frames PRIVATE ${VOLREN_WARNINGS})
+target_link_libraries(volren_render_frames PRIVATE volren::volren)
+
 file(GLOB VOLREN_GPU_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/gpu/test_*.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/gpu/test_*.cu)
 if(VOLREN_GPU_TEST_SOURCES)

@@ -11,6 +11,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <chrono>
 #include <csignal>
 #include <cstdio>
 #include <cstdlib>
@@ -20,6 +21,7 @@
 #include <vector>
 
 #include "support/cli_run.hpp"
+#include "support/png_read.hpp"
 #include "support/scratch_dir.hpp"
 #include "volren/error.hpp"
 #include "volren/formats.hpp"
@@ -323,15 +325,17 @@ TEST(CliFailure, FullOutputExitsTwoNamingTheFileAndKeepsTheOldOne) {
   EXPECT_EQ(names, (std::vector<std::string>{"cube.npy"}));
 }
 
-// An animated scene that would take minutes to render: many frames of a phantom.
-std::string slow_movie_scene() {
+// An animated scene that would take minutes to render: many frames of a phantom. `output` is
+// its "output" (per-image normalization sends frames out as they are rendered).
+std::string slow_movie_scene(const std::string& output = R"({"normalize": "image"})") {
   return R"({"image": {"width": 96, "height": 64}, "backend": "cpu",
     "lights": [{"position": [0, 15, -15]}],
     "volumes": {"a": {"phantom": {"channel": "anatomy", "size": [48, 30, 30]}},
                 "hg": {"henyey_greenstein": {"size": 16}}},
     "passes": [{"emission": "a", "absorption": "a", "illumination": "hg"}],
     "animation": {"frames": 2000, "fps": 24, "rotate_per_frame": [0, 0.18, 0]},
-    "output": {"normalize": "image"}})";  // frames go out as they are rendered
+    "output": )" +
+         output + "}";
 }
 
 struct Interrupted {
@@ -340,10 +344,10 @@ struct Interrupted {
   std::string err;
 };
 
-// Starts `volren render SCENE -o OUT`, waits until `started(dir)` is true (a frame is out), sends
-// SIGINT and waits for the process.
+// Starts `volren render SCENE -o OUT`, waits until `started(dir)` is true, sends `signal` and
+// waits for the process.
 Interrupted interrupt_cli(const ScratchDir& dir, const fs::path& scene, const fs::path& out,
-                          const std::function<bool()>& started) {
+                          const std::function<bool()>& started, int signal = SIGINT) {
   const fs::path err = dir / "stderr.log";
   const pid_t pid = fork();
   if (pid == 0) {
@@ -363,7 +367,7 @@ Interrupted interrupt_cli(const ScratchDir& dir, const fs::path& scene, const fs
       return r;
     }
     if (started()) {
-      kill(pid, SIGINT);
+      kill(pid, signal);
       sent = true;
     } else {
       usleep(10000);
@@ -386,17 +390,9 @@ bool complete_png(const std::string& bytes) {
          bytes.compare(bytes.size() - iend.size(), iend.size(), iend) == 0;
 }
 
-TEST(CliInterrupt, PngSequenceStopsAfterACompleteFrame) {
-  ScratchDir dir;
-  const fs::path scene = dir.write("movie.json", slow_movie_scene());
-  const fs::path pattern = dir / "f_%04d.png";
-  const Interrupted r =
-      interrupt_cli(dir, scene, pattern, [&] { return fs::exists(dir / "f_0001.png"); });
-  EXPECT_EQ(r.term_signal, 0) << "killed by signal " << r.term_signal << "; " << r.err;
-  EXPECT_NE(r.exit_code, 0) << r.err;
-  EXPECT_TRUE(contains(r.err, "interrupted")) << r.err;
-  // Every frame on disk is whole, the frames are 0..n-1 without gaps, the run stopped early,
-  // and no temporary file is left.
+/// The frames of pattern f_%04d.png in `dir`: checks they are whole PNGs numbered 0..n-1
+/// without gaps and nothing else is there; returns n.
+std::size_t whole_frames(const ScratchDir& dir) {
   std::vector<std::string> names = listing(dir.path());
   std::sort(names.begin(), names.end());
   std::size_t frames = 0;
@@ -408,18 +404,65 @@ TEST(CliInterrupt, PngSequenceStopsAfterACompleteFrame) {
     EXPECT_TRUE(complete_png(ScratchDir::read(dir / name))) << name << " is not a whole PNG";
     ++frames;
   }
-  EXPECT_GE(frames, 2u);
-  EXPECT_LT(frames, 2000u);
-  // The message counts exactly the frames on disk and names the pattern and the files.
+  return frames;
+}
+
+/// "interrupted: N of 2000 frames written to PATTERN (f_0000.png to f_00NN.png)".
+std::string kept_message(const fs::path& pattern, std::size_t frames) {
   char last[32];
   std::snprintf(last, sizeof last, "f_%04zu.png", frames - 1);
-  const std::string expected = "interrupted: " + std::to_string(frames) +
-                               " of 2000 frames written to " + pattern.string() +
-                               " (f_0000.png to " + last + ")";
+  return "interrupted: " + std::to_string(frames) + " of 2000 frames written to " +
+         pattern.string() + " (f_0000.png" + (frames > 1 ? std::string(" to ") + last : "") + ")";
+}
+
+TEST(CliInterrupt, PngSequenceStopsAfterACompleteFrameWithStatus130) {
+  ScratchDir dir;
+  const fs::path scene = dir.write("movie.json", slow_movie_scene());
+  const fs::path pattern = dir / "f_%04d.png";
+  const Interrupted r =
+      interrupt_cli(dir, scene, pattern, [&] { return fs::exists(dir / "f_0001.png"); });
+  EXPECT_EQ(r.term_signal, 0) << "killed by signal " << r.term_signal << "; " << r.err;
+  EXPECT_EQ(r.exit_code, 130) << r.err;  // 128 + SIGINT, as shells report it
+  // Every frame on disk is whole, the frames are 0..n-1 without gaps, the run stopped early,
+  // and no temporary file is left; the message counts exactly the frames on disk.
+  const std::size_t frames = whole_frames(dir);
+  EXPECT_GE(frames, 2u);
+  EXPECT_LT(frames, 2000u);
+  const std::string expected = kept_message(pattern, frames);
   EXPECT_TRUE(contains(r.err, expected)) << "expected \"" << expected << "\" in: " << r.err;
 }
 
-TEST(CliInterrupt, Mp4KeepsTheOldFileAndLeavesNoTemporary) {
+// Sequence normalization keeps every frame until the last is rendered; an interrupt then
+// finishes and writes the frames rendered so far, normalized over them.
+TEST(CliInterrupt, SequenceNormalizedMovieKeepsTheFramesRenderedWithStatus143) {
+  ScratchDir dir;
+  const fs::path scene = dir.write("movie.json", slow_movie_scene(R"({"normalize": "sequence"})"));
+  const fs::path pattern = dir / "f_%04d.png";
+  // Nothing is written before the interrupt; give it time for a few frames (a frame takes
+  // milliseconds).
+  const auto start = std::chrono::steady_clock::now();
+  const Interrupted r = interrupt_cli(
+      dir, scene, pattern,
+      [&] { return std::chrono::steady_clock::now() - start > std::chrono::seconds(2); }, SIGTERM);
+  EXPECT_EQ(r.term_signal, 0) << "killed by signal " << r.term_signal << "; " << r.err;
+  EXPECT_EQ(r.exit_code, 143) << r.err;  // 128 + SIGTERM
+  const std::size_t frames = whole_frames(dir);
+  ASSERT_GE(frames, 1u) << r.err;
+  EXPECT_LT(frames, 2000u);
+  const std::string expected = kept_message(pattern, frames) + "; normalized over the " +
+                               std::to_string(frames) + " frames rendered before the interrupt";
+  EXPECT_TRUE(contains(r.err, expected)) << "expected \"" << expected << "\" in: " << r.err;
+  // Normalized over the frames written: the brightest colour value among them is white.
+  int brightest = 0;
+  for (std::size_t f = 0; f < frames; ++f) {
+    char name[32];
+    std::snprintf(name, sizeof name, "f_%04zu.png", f);
+    brightest = std::max(brightest, volren::test::read_png(dir / name).max());
+  }
+  EXPECT_EQ(brightest, 255);
+}
+
+TEST(CliInterrupt, Mp4KeepsTheFramesEncodedAndLeavesNoTemporary) {
   if (!volren::MovieWriter::mp4_supported()) GTEST_SKIP() << "no MP4 support in this build";
   ScratchDir dir;
   const fs::path scene = dir.write("movie.json", slow_movie_scene());
@@ -437,13 +480,18 @@ TEST(CliInterrupt, Mp4KeepsTheOldFileAndLeavesNoTemporary) {
   };
   const Interrupted r = interrupt_cli(dir, scene, out, temporary_grew);
   EXPECT_EQ(r.term_signal, 0) << "killed by signal " << r.term_signal << "; " << r.err;
-  EXPECT_NE(r.exit_code, 0) << r.err;
-  EXPECT_TRUE(contains(r.err, "interrupted")) << r.err;
-  EXPECT_TRUE(ScratchDir::read(out) == kGood) << "the interrupted movie replaced the old file";
-  // No frame reached movie.mp4; the message says so, and how many were encoded.
-  const std::string expected = "interrupted: 0 of 2000 frames written to " + out.string() + " (";
-  EXPECT_TRUE(contains(r.err, expected)) << "expected \"" << expected << "\" in: " << r.err;
-  EXPECT_TRUE(contains(r.err, " encoded; the incomplete movie was removed)")) << r.err;
+  EXPECT_EQ(r.exit_code, 130) << r.err;
+  // The movie holds the frames encoded before the interrupt: an MP4 (its "ftyp" box first)
+  // replaced the old file, and the message counts its frames.
+  const std::string bytes = ScratchDir::read(out);
+  EXPECT_TRUE(bytes.size() > 8 && bytes.compare(4, 4, "ftyp") == 0) << "not an MP4";
+  const std::string prefix = "interrupted: ";
+  const std::size_t at = r.err.find(prefix);
+  ASSERT_NE(at, std::string::npos) << r.err;
+  const int frames = std::atoi(r.err.c_str() + at + prefix.size());
+  EXPECT_GE(frames, 1) << r.err;
+  EXPECT_LT(frames, 2000) << r.err;
+  EXPECT_TRUE(contains(r.err, " of 2000 frames written to " + out.string())) << r.err;
   std::vector<std::string> names = listing(dir.path());
   std::sort(names.begin(), names.end());
   EXPECT_EQ(names, (std::vector<std::string>{"movie.json", "movie.mp4"}));

@@ -47,7 +47,8 @@ Scene fade_scene(double from, double to, const std::string& output = "{}") {
           std::to_string(from) + R"(}}]},
             {"frame": 5, "passes": [{"factors": {"emission": )" +
           std::to_string(to) + R"(}}]}]},
-          "output": )" + output + "}",
+          "output": )" +
+          output + "}",
       {});
 }
 

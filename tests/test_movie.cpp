@@ -3,7 +3,6 @@
 // `volren render` command writes movies of animated scenes (sequence normalization checked on a
 // fade whose frame maxima are known in closed form).
 #include <gtest/gtest.h>
-#include <png.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -16,6 +15,7 @@
 #include <vector>
 
 #include "support/cli_run.hpp"
+#include "support/png_read.hpp"
 #include "support/scratch_dir.hpp"
 #include "volren/error.hpp"
 #include "volren/movie.hpp"
@@ -34,6 +34,8 @@ using volren::Error;
 using volren::ErrorCategory;
 using volren::Image;
 using volren::MovieWriter;
+using volren::test::read_png;
+using volren::test::Rgb8;
 using volren::test::ScratchDir;
 
 Image flat(int w, int h, float r, float g, float b) {
@@ -48,40 +50,6 @@ Image flat(int w, int h, float r, float g, float b) {
     }
   }
   return img;
-}
-
-struct Rgb8 {
-  int width = 0;
-  int height = 0;
-  std::vector<std::uint8_t> data;  // RGB, row 0 first
-  const std::uint8_t* at(int x, int y) const {
-    return data.data() + (static_cast<std::size_t>(y) * width + x) * 3;
-  }
-  double mean(int c) const {
-    double s = 0.0;
-    for (std::size_t i = c; i < data.size(); i += 3) s += data[i];
-    return s / (static_cast<double>(data.size()) / 3.0);
-  }
-  int max() const { return *std::max_element(data.begin(), data.end()); }
-};
-
-// libpng's simplified API: an 8-bit RGB file as it is.
-Rgb8 read_png(const fs::path& path) {
-  png_image image{};
-  image.version = PNG_IMAGE_VERSION;
-  Rgb8 out;
-  if (!png_image_begin_read_from_file(&image, path.string().c_str())) {
-    ADD_FAILURE() << "cannot read " << path << ": " << image.message;
-    return out;
-  }
-  image.format = PNG_FORMAT_RGB;
-  out.width = static_cast<int>(image.width);
-  out.height = static_cast<int>(image.height);
-  out.data.resize(PNG_IMAGE_SIZE(image));
-  if (!png_image_finish_read(&image, nullptr, out.data.data(), 0, nullptr)) {
-    ADD_FAILURE() << "cannot decode " << path << ": " << image.message;
-  }
-  return out;
 }
 
 std::vector<std::string> listing(const fs::path& dir) {

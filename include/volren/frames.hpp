@@ -105,8 +105,8 @@ struct SequenceProgress {
 };
 
 struct SequenceOptions {
-  int first = 0;   ///< first frame (0-based)
-  int last = -1;   ///< one past the last frame; -1: the scene's frame count
+  int first = 0;  ///< first frame (0-based)
+  int last = -1;  ///< one past the last frame; -1: the scene's frame count
   /// Host bytes the frames kept for sequence normalization may take; 0: half of what volren
   /// may still allocate (volren/limits.hpp).
   std::size_t memory_budget = 0;

@@ -18,10 +18,11 @@
 
 namespace volren {
 
-/// Min and max over R, G, B, extended frame by frame (the m, M of SPEC §9).
+/// Min and max over R, G, B, extended frame by frame (the m, M of SPEC §9). Kept in double, so a
+/// range of double values (the MATLAB toolbox's images) is exact too.
 struct ColorRange {
-  float min = std::numeric_limits<float>::infinity();
-  float max = -std::numeric_limits<float>::infinity();
+  double min = std::numeric_limits<double>::infinity();
+  double max = -std::numeric_limits<double>::infinity();
 
   /// Extends the range by the colour values of `values`: groups of `channels` values (1: every
   /// value is a colour value; 3: RGB; 4: RGBA, alpha left out). Throws Error(invalid_argument)

@@ -14,10 +14,14 @@ void cmd_backends(const Call& c);
 void cmd_new(const Call& c);
 void cmd_delete(const Call& c);
 void cmd_render(const Call& c);
-void cmd_render_scene(const Call& c);
 void cmd_mem_info(const Call& c);
 void cmd_mem_clear(const Call& c);
 void cmd_state(const Call& c);
+
+// mex_scenes.cpp: scene files through the frames layer, SPEC §9 normalization.
+void cmd_render_scene(const Call& c);
+void cmd_render_scene_file(const Call& c);
+void cmd_normalize(const Call& c);
 
 // mex_volumes.cpp: volumes and tables computed by the library.
 void cmd_resize(const Call& c);

@@ -128,6 +128,8 @@ void dispatch(const Call& c) {
       {"delete", cmd_delete},
       {"render", cmd_render},
       {"renderScene", cmd_render_scene},
+      {"renderSceneFile", cmd_render_scene_file},
+      {"normalize", cmd_normalize},
       {"memInfo", cmd_mem_info},
       {"memClear", cmd_mem_clear},
       {"resize", cmd_resize},

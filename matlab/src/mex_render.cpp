@@ -310,34 +310,6 @@ void cmd_render(const Call& c) {
   if (c.nlhs >= 2) c.plhs[1] = alpha;
 }
 
-// volren_mex('renderScene', file.json [, backend]) -> H x W x 4 single (RGBA): the scene file's
-// first image (its stereo setting included; no animation), as the C++ API renders it.
-void cmd_render_scene(const Call& c) {
-  c.inputs(2);
-  c.outputs(1);
-  const volren::Scene scene = volren::load_scene(text(c.at(0, "scene file"), "scene file"));
-  volren::RendererOptions options;
-  options.backend =
-      c.nrhs >= 2 ? volren::parse_backend(text(c.at(1, "backend"), "backend")) : scene.backend;
-  volren::Renderer renderer(options);
-  renderer.set_warning_handler([](const volren::Warning& w) { state().warnings.push_back(w); });
-  const volren::Image image =
-      scene.stereo ? volren::render_stereo(renderer, scene.passes, scene.camera, scene.width,
-                                           scene.height, *scene.stereo)
-                   : renderer.render(scene.passes, scene.camera, scene.width, scene.height);
-  const std::size_t h = image.height, w = image.width;
-  const mwSize dims[3] = {mw(h), mw(w), 4};
-  mxArray* out = numeric_array(dims, mxSINGLE_CLASS);
-  float* o = static_cast<float*>(mxGetData(out));
-  for (std::size_t x = 0; x < w; ++x) {
-    for (std::size_t y = 0; y < h; ++y) {
-      const float* p = image.pixel(static_cast<int>(x), static_cast<int>(y));
-      for (std::size_t ch = 0; ch < 4; ++ch) o[y + h * x + h * w * ch] = p[ch];
-    }
-  }
-  c.plhs[0] = out;
-}
-
 // volren_mex('state') -> struct with the MEX-wide counters (for tests).
 void cmd_state(const Call& c) {
   c.inputs(0);

@@ -67,9 +67,9 @@ void MovieSink::close() {
 OutputKind output_kind(const fs::path& out) {
   if (MovieWriter::is_sequence_pattern(out)) {
     if (lower(out.extension().string()) != ".png") {
-      throw Error(ErrorCategory::invalid_argument, "output",
-                  "a numbered frame sequence must be PNG (e.g. frames_%04d.png), got " +
-                      out.string());
+      throw Error(
+          ErrorCategory::invalid_argument, "output",
+          "a numbered frame sequence must be PNG (e.g. frames_%04d.png), got " + out.string());
     }
     return OutputKind::png_sequence;
   }
@@ -131,8 +131,7 @@ RenderFileReport render_file(Renderer& renderer, const Scene& scene, const fs::p
     }
     report.sequence = render_sequence(renderer, scene, sink, seq);
     report.written.push_back(out);
-    report.written.insert(report.written.end(), sink.side_pngs().begin(),
-                          sink.side_pngs().end());
+    report.written.insert(report.written.end(), sink.side_pngs().begin(), sink.side_pngs().end());
   } else {
     const Image image = render_frame(renderer, scene, options.frame);
     if (report.kind == OutputKind::npy) {
@@ -141,8 +140,9 @@ RenderFileReport render_file(Renderer& renderer, const Scene& scene, const fs::p
       OutputOptions finish = scene.output;
       if (finish.normalize == Normalization::sequence) {
         if (seq.note) {
-          seq.note("one frame is normalized by its own range; sequence normalization applies "
-                   "to movies (output.png_frames)");
+          seq.note(
+              "one frame is normalized by its own range; sequence normalization applies "
+              "to movies (output.png_frames)");
         }
         finish.normalize = Normalization::image;
       }
@@ -150,8 +150,7 @@ RenderFileReport render_file(Renderer& renderer, const Scene& scene, const fs::p
     }
     report.written.push_back(out);
   }
-  report.seconds =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return report;
 }
 

@@ -2,10 +2,11 @@
 //
 // Sequence normalization needs the min and max over all frames before the first frame can be
 // finished. Frames are kept in memory (as float RGB when the sink has no use for alpha, as a movie
-// has not) when that fits in the memory budget (by default half of the host memory volren has left: 240 frames of 800 x 500
-// are 1.15 GB); otherwise every frame is rendered twice, once for the range and once to finish
-// it, which costs time but no memory. Kept frames are finished a batch at a time on all cores
-// (normalize, gamma, complement: several milliseconds each), then handed to the sink in order.
+// has not) when that fits in the memory budget (by default half of the host memory volren has left:
+// 240 frames of 800 x 500 are 1.15 GB); otherwise every frame is rendered twice, once for the range
+// and once to finish it, which costs time but no memory. Kept frames are finished a batch at a time
+// on all cores (normalize, gamma, complement: several milliseconds each), then handed to the sink
+// in order.
 #include <algorithm>
 #include <chrono>
 #include <cstddef>
@@ -112,7 +113,7 @@ int frame_count(const Scene& scene) { return scene.animation ? scene.animation->
 
 int frame_width(const Scene& scene) {
   return scene.stereo && scene.stereo->mode == StereoMode::side_by_side ? 2 * scene.width
-                                                                       : scene.width;
+                                                                        : scene.width;
 }
 
 void render_frame_into(Renderer& renderer, const Scene& scene, int frame, Image& out) {
@@ -153,9 +154,12 @@ void ImageSink::add(int frame, const Image& finished) {
 
 const char* to_string(SequenceStrategy strategy) noexcept {
   switch (strategy) {
-    case SequenceStrategy::automatic: return "automatic";
-    case SequenceStrategy::in_memory: return "in_memory";
-    case SequenceStrategy::render_twice: return "render_twice";
+    case SequenceStrategy::automatic:
+      return "automatic";
+    case SequenceStrategy::in_memory:
+      return "in_memory";
+    case SequenceStrategy::render_twice:
+      return "render_twice";
   }
   return "automatic";
 }
@@ -169,8 +173,8 @@ SequenceReport render_sequence(Renderer& renderer, const Scene& scene, FrameSink
   if (report.first < 0 || report.first >= total || report.last <= report.first ||
       report.last > total) {
     fail("frames", "must be A:B with 0 <= A < B <= " + std::to_string(total) +
-                       " (frames 0-based, B excluded), got " + std::to_string(options.first) +
-                       ":" + std::to_string(report.last));
+                       " (frames 0-based, B excluded), got " + std::to_string(options.first) + ":" +
+                       std::to_string(report.last));
   }
   const int first = report.first;
   const int last = report.last;
@@ -214,8 +218,7 @@ SequenceReport render_sequence(Renderer& renderer, const Scene& scene, FrameSink
     }
     report.render_seconds = clock.seconds();
   } else if (!twice) {
-    check_host_allocation(frame_floats * static_cast<std::size_t>(count), sizeof(float),
-                          "frames");
+    check_host_allocation(frame_floats * static_cast<std::size_t>(count), sizeof(float), "frames");
     std::vector<float> kept(frame_floats * static_cast<std::size_t>(count));
     int rendered = 0;
     for (int f = first; f < last && !steps.cancelled(); ++f) {

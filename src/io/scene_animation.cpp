@@ -16,7 +16,7 @@
 #include "io/json_fields.hpp"
 #include "volren/animation.hpp"
 #include "volren/error.hpp"
-#include "volren/stereo.hpp"
+#include "volren/camera.hpp"
 
 namespace volren::scene_detail {
 

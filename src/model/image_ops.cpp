@@ -33,11 +33,9 @@ void extend_range(std::span<const T> values, int channels, const char* argument,
         ++nonfinite;
         continue;
       }
-      // A double beyond the float range still orders correctly once rounded to +-max.
-      const float f = static_cast<float>(
-          std::clamp<T>(v, -std::numeric_limits<float>::max(), std::numeric_limits<float>::max()));
-      if (f < range.min) range.min = f;
-      if (f > range.max) range.max = f;
+      const double d = static_cast<double>(v);
+      if (d < range.min) range.min = d;
+      if (d > range.max) range.max = d;
     }
   }
   if (nonfinite > 0) {
@@ -55,8 +53,8 @@ void apply_range_to(std::span<T> values, int channels, const ColorRange& range) 
   }
   // An empty range (no pixels, or M == m) maps everything to 0 rather than dividing by 0.
   const bool degenerate = !(range.max > range.min);
-  const double offset = range.min >= 0.0f ? 0.0 : static_cast<double>(range.min);
-  const double scale = degenerate ? 0.0 : 1.0 / (static_cast<double>(range.max) - offset);
+  const double offset = range.min >= 0.0 ? 0.0 : range.min;
+  const double scale = degenerate ? 0.0 : 1.0 / (range.max - offset);
   const std::size_t group = static_cast<std::size_t>(channels);
   const std::size_t colours = std::min<std::size_t>(group, 3);
   for (std::size_t i = 0; i + colours <= values.size(); i += group) {
