@@ -74,7 +74,7 @@ auto with_flag_names(F&& call) {
   try {
     return call();
   } catch (const Error& e) {
-    for (const char* name : {"output", "frames", "frame", "variant", "backend"}) {
+    for (const char* name : {"output", "frames", "frame"}) {
       if (e.argument() == name) throw Error(e.category(), std::string("--") + name, e.rule());
     }
     throw;
@@ -207,6 +207,13 @@ int RenderCommand::run() const {
 
   const std::string variant =
       args.variant.empty() ? file.default_variant(renderer.backend()) : args.variant;
+  if (!args.variant.empty() && args.variant != "none" && !file.has_variant(args.variant)) {
+    std::string names;
+    for (const std::string& n : file.variant_names()) names += (names.empty() ? "" : ", ") + n;
+    throw Error(ErrorCategory::invalid_argument, "--variant",
+                "the scene has no variant \"" + args.variant +
+                    "\" (it has: " + (names.empty() ? "none" : names) + ")");
+  }
   volren::Scene scene = with_flag_names([&] { return file.scene(variant); });
   if (!variant.empty() && variant != "none") note("using the scene's variant \"" + variant + "\"");
   for (const std::string& w : scene.warnings) std::cerr << "volren: warning: " << w << "\n";

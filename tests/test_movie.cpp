@@ -448,7 +448,8 @@ TEST(CliMovie, ErrorsAndVariants) {
   const CliRun nope = run_cli(dir, "render " + shell_quote(still.string()) + " -o " +
                                        shell_quote((dir / "n.png").string()) + " --variant big");
   EXPECT_EQ(nope.exit_code, 2);
-  EXPECT_TRUE(contains(nope.err, "small")) << nope.err;
+  EXPECT_TRUE(contains(nope.err, "--variant: the scene has no variant \"big\" (it has: small)"))
+      << nope.err;
 
   const fs::path anim = dir.write("a.json", fade_scene("{}"));
   const CliRun range = run_cli(dir, "render " + shell_quote(anim.string()) + " -o " +

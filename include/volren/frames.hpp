@@ -114,11 +114,11 @@ struct SequenceOptions {
   /// Threads that finish kept frames (normalize, gamma, complement); 0: the hardware's, at most 16.
   unsigned finishing_threads = 0;
   /// Called after every frame of every phase, on the calling thread.
-  std::function<void(const SequenceProgress&)> progress;
+  std::function<void(const SequenceProgress&)> progress{};
   /// Polled between frames; true stops the sequence, keeping what it can (docs/animation.md).
-  std::function<bool()> cancelled;
+  std::function<bool()> cancelled{};
   /// Notes for the user (e.g. "rendering each frame twice"); front ends print them.
-  std::function<void(const std::string&)> note;
+  std::function<void(const std::string&)> note{};
 };
 
 struct SequenceReport {
