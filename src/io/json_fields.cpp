@@ -22,7 +22,7 @@ std::string rule_of(const Error& e) {
 std::string member(std::string_view path, std::string_view key) {
   std::string out(path);
   if (!out.empty()) out += '.';
-  out += key;
+  out += detail::printable(key);
   return out;
 }
 
@@ -31,6 +31,55 @@ std::string element(std::string_view path, std::size_t i) {
 }
 
 std::string got(const json& j) { return std::string("got ") + j.type_name(); }
+
+namespace {
+
+// Stops once `out` is longer than `limit`, so a huge or deep value costs no more than the
+// part shown (and the recursion is at most `limit` deep: every level writes a bracket).
+void append_compact(const json& j, std::string& out, std::size_t limit) {
+  if (out.size() > limit) return;
+  if (j.is_string()) {
+    out += detail::quoted(j.get_ref<const std::string&>());
+  } else if (j.is_array()) {
+    out += '[';
+    bool first = true;
+    for (const json& e : j) {
+      if (out.size() > limit) return;
+      if (!first) out += ',';
+      first = false;
+      append_compact(e, out, limit);
+    }
+    out += ']';
+  } else if (j.is_object()) {
+    out += '{';
+    bool first = true;
+    for (const auto& item : j.items()) {
+      if (out.size() > limit) return;
+      if (!first) out += ',';
+      first = false;
+      out += detail::quoted(item.key()) + ':';
+      append_compact(item.value(), out, limit);
+    }
+    out += '}';
+  } else {
+    out += j.dump();  // a number, true, false or null: short
+  }
+}
+
+}  // namespace
+
+std::string echo(const json& j) {
+  if (j.is_string()) return detail::quoted(j.get_ref<const std::string&>());
+  std::string out;
+  append_compact(j, out, detail::kMaxEchoedBytes);
+  if (out.size() > detail::kMaxEchoedBytes) {
+    std::size_t cut = detail::kMaxEchoedBytes;
+    while (cut > 0 && (static_cast<unsigned char>(out[cut]) & 0xC0) == 0x80) --cut;  // UTF-8
+    out.resize(cut);
+    out += "...";
+  }
+  return out;
+}
 
 void check_keys(const json& obj, std::string_view path,
                 std::initializer_list<std::string_view> allowed, const char* context) {
@@ -93,7 +142,7 @@ float finite_float(const json& j, std::string_view path) {
 
 float positive_float(const json& j, std::string_view path) {
   const float v = finite_float(j, path);
-  if (!(v > 0.0f)) fail(path, "must be > 0, got " + j.dump());
+  if (!(v > 0.0f)) fail(path, "must be > 0, got " + echo(j));
   return v;
 }
 
@@ -111,7 +160,7 @@ std::int64_t integer(const json& j, std::string_view path, std::int64_t lo, std:
   }
   if (!in_range || v < lo) {
     fail(path,
-         "must be in [" + std::to_string(lo) + ", " + std::to_string(hi) + "], got " + j.dump());
+         "must be in [" + std::to_string(lo) + ", " + std::to_string(hi) + "], got " + echo(j));
   }
   return v;
 }
@@ -124,6 +173,16 @@ bool boolean(const json& j, std::string_view path) {
 std::string string_at(const json& j, std::string_view path) {
   if (!j.is_string()) fail(path, "expected a string, " + got(j));
   return j.get<std::string>();
+}
+
+std::string file_name(const json& j, std::string_view path) {
+  std::string name = string_at(j, path);
+  if (name.empty()) fail(path, "file name is empty");
+  if (name.size() > kMaxFileNameBytes) {
+    fail(path, "file name " + detail::quoted(name) + " is longer than " +
+                   std::to_string(kMaxFileNameBytes) + " bytes");
+  }
+  return name;
 }
 
 Vec3 vec3(const json& j, std::string_view path) {
@@ -149,7 +208,7 @@ Mat3 rotate_list(const json& j, std::string_view path) {
   for (std::size_t i = 0; i < j.size(); ++i) {
     const std::string at = element(path, i);
     const json& r = j[i];
-    if (!r.is_array() || r.size() != 3) fail(at, "expected [a, b, c] in degrees, got " + r.dump());
+    if (!r.is_array() || r.size() != 3) fail(at, "expected [a, b, c] in degrees, got " + echo(r));
     c.rotate(number(r[0], element(at, 0)), number(r[1], element(at, 1)),
              number(r[2], element(at, 2)));
   }
@@ -158,7 +217,7 @@ Mat3 rotate_list(const json& j, std::string_view path) {
 
 float opacity_threshold(const json& j, std::string_view path) {
   const float tau = finite_float(j, path);
-  if (!(tau > 0.0f && tau <= 1.0f)) fail(path, "must be in (0, 1], got " + j.dump());
+  if (!(tau > 0.0f && tau <= 1.0f)) fail(path, "must be in (0, 1], got " + echo(j));
   return tau;
 }
 
@@ -181,10 +240,7 @@ const Volume& volume_ref(const json& j, std::string_view path,
   const std::string name = string_at(j, path);
   const auto it = volumes.find(name);
   if (it == volumes.end()) {
-    std::string declared;
-    for (const auto& [n, v] : volumes) declared += (declared.empty() ? "" : ", ") + n;
-    fail(path, "unknown volume \"" + name +
-                   "\" (declared: " + (declared.empty() ? std::string("none") : declared) + ")");
+    fail(path, "unknown volume " + detail::quoted(name) + " (declared: " + key_list(volumes) + ")");
   }
   return it->second;
 }

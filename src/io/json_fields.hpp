@@ -1,6 +1,8 @@
 // Strict readers for the fields of a JSON scene file, shared by src/io/scene.cpp and
 // src/io/scene_animation.cpp: wrong types, missing keys, unknown keys and out-of-range values
 // fail with Error(invalid_argument) whose argument is the key path ("passes[1].factors.emission").
+// Keys in key paths and values in messages are shown through detail::printable and
+// detail::quoted (src/model/echo.hpp): control characters escaped, long text cut.
 //
 // Paths are std::string_view. The readers that return a reference into the document
 // (object_at, array_at, require, volume_ref) therefore take no reference to a temporary, so a
@@ -14,9 +16,11 @@
 #include <initializer_list>
 #include <map>
 #include <nlohmann/json_fwd.hpp>
+#include <ranges>
 #include <string>
 #include <string_view>
 
+#include "model/echo.hpp"
 #include "volren/math.hpp"
 #include "volren/pass.hpp"
 #include "volren/volume.hpp"
@@ -33,12 +37,19 @@ using json = nlohmann::json;
 /// The rule of an Error: its what() without the leading "argument: ".
 std::string rule_of(const Error& e);
 
-/// "path.key" ("key" at the root, where `path` is empty).
+/// "path.key" ("key" at the root, where `path` is empty); `key` as detail::printable shows it.
 std::string member(std::string_view path, std::string_view key);
 /// "path[i]".
 std::string element(std::string_view path, std::size_t i);
 /// "got <type name>", for "expected ..., got ..." messages.
 std::string got(const json& j);
+/// `j` for a message: compact JSON of at most detail::kMaxEchoedBytes bytes ("..." where cut;
+/// a string as detail::quoted writes it).
+std::string echo(const json& j);
+/// The names (keys of a map) for a message, as detail::printable_list lists them; "none" when
+/// there are none.
+template <class Map>
+std::string key_list(const Map& map);
 
 /// Every key of `obj` must be one of `allowed`; `context` ("for a raw volume") is added to the
 /// message.
@@ -63,6 +74,10 @@ float positive_float(const json& j, std::string_view path);  ///< finite_float, 
 std::int64_t integer(const json& j, std::string_view path, std::int64_t lo, std::int64_t hi);
 bool boolean(const json& j, std::string_view path);
 std::string string_at(const json& j, std::string_view path);
+/// A file name: a string, not empty, at most kMaxFileNameBytes long.
+std::string file_name(const json& j, std::string_view path);
+/// Longer names cannot be opened (PATH_MAX on Linux), and would only fill error messages.
+inline constexpr std::size_t kMaxFileNameBytes = 4096;
 /// [x, y, z] of finite floats.
 Vec3 vec3(const json& j, std::string_view path);
 /// [[r0], [r1], [r2]]: a 3x3 matrix given as its rows of 3 finite floats (m[row][col]).
@@ -76,5 +91,10 @@ void parse_factors(const json& j, std::string_view path, Factors& factors);
 /// The volume a name (string) refers to; fails listing the declared names when it is unknown.
 const Volume& volume_ref(const json& j, std::string_view path,
                          const std::map<std::string, Volume>& volumes);
+
+template <class Map>
+std::string key_list(const Map& map) {
+  return map.empty() ? std::string("none") : detail::printable_list(std::views::keys(map));
+}
 
 }  // namespace volren::json_fields

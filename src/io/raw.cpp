@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "io/atomic_file.hpp"
+#include "model/echo.hpp"
 #include "volren/error.hpp"
 #include "volren/io.hpp"
 #include "volren/limits.hpp"
@@ -44,7 +45,7 @@ Endian parse_endian(const std::string& name, const std::string& argument) {
   if (name == "little") return Endian::little;
   if (name == "big") return Endian::big;
   throw Error(ErrorCategory::invalid_argument, argument,
-              "must be \"little\" or \"big\", got \"" + name + "\"");
+              "must be \"little\" or \"big\", got " + detail::quoted(name));
 }
 
 Volume read_raw(const fs::path& path, Dims dims, SampleType type, Endian endian) {

@@ -34,6 +34,7 @@ namespace {
 
 using json_fields::array_at;
 using json_fields::check_keys;
+using json_fields::echo;
 using json_fields::element;
 using json_fields::fail;
 using json_fields::find;
@@ -168,8 +169,7 @@ class VolumeBuilder {
   Volume raw(const std::string& name, const std::string& path, const json& j) {
     check_keys(j, path, {"raw", "dims", "type", "endian"}, "for a raw volume");
     const std::string file_path = member(path, "raw");
-    const std::string file = string_at(j["raw"], file_path);
-    if (file.empty()) fail(file_path, "file name is empty");
+    const std::string file = json_fields::file_name(j["raw"], file_path);
     const Dims dims = dims3(require(j, path, "dims"), member(path, "dims"));
     const std::string type_path = member(path, "type");
     const SampleType type =
@@ -196,7 +196,7 @@ class VolumeBuilder {
     float g = 0.8f;
     if (const json* v = find(hg, "g")) {
       g = finite_float(*v, member(at, "g"));
-      if (g < -1.0f || g > 1.0f) fail(member(at, "g"), "must be in [-1, 1], got " + v->dump());
+      if (g < -1.0f || g > 1.0f) fail(member(at, "g"), "must be in [-1, 1], got " + echo(*v));
     }
     bool physical = false;
     if (const json* v = find(hg, "convention")) {
@@ -204,7 +204,8 @@ class VolumeBuilder {
       if (c == "physical") {
         physical = true;
       } else if (c != "original") {
-        fail(member(at, "convention"), "must be \"original\" or \"physical\", got \"" + c + "\"");
+        fail(member(at, "convention"),
+             "must be \"original\" or \"physical\", got " + detail::quoted(c));
       }
     }
     Volume v = at_path(
@@ -222,7 +223,7 @@ class VolumeBuilder {
     const std::string channel_path = member(at, "channel");
     const std::string channel = string_at(require(ph, at, "channel"), channel_path);
     if (channel != "anatomy" && channel != "expression") {
-      fail(channel_path, "must be \"anatomy\" or \"expression\", got \"" + channel + "\"");
+      fail(channel_path, "must be \"anatomy\" or \"expression\", got " + detail::quoted(channel));
     }
     PhantomOptions options;
     if (const json* v = find(ph, "size")) options.dims = dims3(*v, member(at, "size"));
@@ -292,7 +293,7 @@ Pass parse_pass(const json& j, const std::string& path,
     const std::string at = member(path, "gradient");
     if (v->is_string()) {
       if (v->get<std::string>() != "on_the_fly") {
-        fail(at, "must be \"on_the_fly\" or {\"x\": id, \"y\": id, \"z\": id}, got " + v->dump());
+        fail(at, "must be \"on_the_fly\" or {\"x\": id, \"y\": id, \"z\": id}, got " + echo(*v));
       }
     } else if (v->is_object()) {
       check_keys(*v, at, {"x", "y", "z"});
@@ -318,80 +319,145 @@ Pass parse_pass(const json& j, const std::string& path,
   return pass;
 }
 
-// nlohmann::json keeps the last of duplicate keys silently; this parser callback rejects them,
-// tracking the key path so the error names where the duplicate is.
-class DuplicateKeyCheck {
+// The document is built here rather than by json::parse: nlohmann::json keeps the last of
+// duplicate keys silently, and its parser callback (the way to see keys as they are read) scans
+// the enclosing container after every object, which makes a file of many objects quadratic.
+// Nesting is limited while reading, before any recursive code (merge_patch, copies, dump, the
+// mask builder) sees the document. Each key is looked up once in the map that stores it; key
+// paths are put together only for an error.
+class DocumentBuilder {
  public:
-  bool operator()(int /*depth*/, json::parse_event_t event, json& parsed) {
-    switch (event) {
-      case json::parse_event_t::object_start:
-      case json::parse_event_t::array_start:
-        stack_.emplace_back();
-        stack_.back().is_object = event == json::parse_event_t::object_start;
-        break;
-      case json::parse_event_t::key: {
-        Frame& f = stack_.back();
-        const std::string key = parsed.get<std::string>();
-        if (!f.keys.insert(key).second) fail(member(prefix(), key), "duplicate key");
-        f.key = key;
-        break;
-      }
-      case json::parse_event_t::object_end:
-      case json::parse_event_t::array_end:
-        stack_.pop_back();
-        element_done();
-        break;
-      case json::parse_event_t::value:
-        element_done();
-        break;
-    }
+  explicit DocumentBuilder(json& root) : root_(root) {}
+
+  bool null() { return value(json(nullptr)); }
+  bool boolean(bool b) { return value(json(b)); }
+  bool number_integer(json::number_integer_t v) { return value(json(v)); }
+  bool number_unsigned(json::number_unsigned_t v) { return value(json(v)); }
+  bool number_float(json::number_float_t v, const json::string_t& /*text*/) {
+    return value(json(v));
+  }
+  bool string(json::string_t& s) { return value(json(std::move(s))); }
+  bool binary(json::binary_t& b) { return value(json::binary(b)); }  // not in JSON text
+  bool start_object(std::size_t /*elements*/) { return open(json::object()); }
+  bool start_array(std::size_t /*elements*/) { return open(json::array()); }
+  bool end_object() { return close(); }
+  bool end_array() { return close(); }
+
+  bool key(json::string_t& k) {
+    Frame& f = stack_.back();
+    auto [it, inserted] = f.node->get_ref<json::object_t&>().try_emplace(std::move(k));
+    if (!inserted) fail(member(path(stack_.size() - 1), it->first), "duplicate key");
+    f.slot = &it->second;
+    f.key = &it->first;
     return true;
+  }
+
+  bool parse_error(std::size_t /*position*/, const std::string& last_token,
+                   const json::exception& e) {
+    // parse_error, and out_of_range for numbers beyond double ("1e400"; found by fuzz_scene).
+    // Drop nlohmann's "[json.exception.parse_error.101] " prefix; keep line and column. The
+    // token read last is quoted whole: cut it to what an error message shows.
+    std::string what = e.what();
+    if (const auto close = what.find("] ");
+        what.rfind("[json.exception", 0) == 0 && close != std::string::npos) {
+      what = what.substr(close + 2);
+    }
+    if (const auto at = what.find("'" + last_token + "'"); at != std::string::npos) {
+      what.replace(at + 1, last_token.size(), detail::printable(last_token));
+    }
+    fail("scene", "invalid JSON: " + what);
   }
 
  private:
   struct Frame {
-    bool is_object = false;
-    std::string key;
-    std::size_t index = 0;
-    std::set<std::string> keys;
+    json* node = nullptr;
+    json* slot = nullptr;              ///< an object's member being read
+    const std::string* key = nullptr;  ///< its key (stored in the object)
   };
 
-  // The path of the container being filled (all frames but the innermost contribute).
-  std::string prefix() const {
-    std::string path;
-    for (std::size_t i = 0; i + 1 < stack_.size(); ++i) {
-      path = stack_[i].is_object ? member(path, stack_[i].key) : element(path, stack_[i].index);
+  /// Where the next value goes: the root, the end of the array or the object's current slot.
+  json& place(json v) {
+    if (stack_.empty()) return root_ = std::move(v);
+    Frame& f = stack_.back();
+    if (f.node->is_array()) return f.node->get_ref<json::array_t&>().emplace_back(std::move(v));
+    return *f.slot = std::move(v);
+  }
+
+  bool value(json v) {
+    place(std::move(v));
+    return true;
+  }
+
+  bool open(json container) {
+    json& node = place(std::move(container));
+    if (stack_.size() >= scene_detail::kMaxNesting) {
+      const std::string at = path(stack_.size());
+      fail(at.empty() ? "scene" : at,
+           "is nested " + std::to_string(stack_.size() + 1) +
+               " levels deep; arrays and objects in a scene file nest at most " +
+               std::to_string(scene_detail::kMaxNesting) + " levels");
     }
-    return path;
+    stack_.push_back({&node, nullptr, nullptr});
+    return true;
   }
 
-  void element_done() {
-    if (!stack_.empty() && !stack_.back().is_object) ++stack_.back().index;
+  bool close() {
+    stack_.pop_back();
+    return true;
   }
 
+  /// The key path of the value being read in the first `frames` open containers.
+  std::string path(std::size_t frames) const {
+    std::string out;
+    for (std::size_t i = 0; i < frames; ++i) {
+      const Frame& f = stack_[i];
+      out = f.node->is_array() ? element(out, f.node->size() - 1) : member(out, *f.key);
+    }
+    return out;
+  }
+
+  json& root_;
   std::vector<Frame> stack_;
 };
+
+/// Runs `f`; an Error leaving it has its control characters escaped wherever they are in the
+/// message (the fields echo values through detail::quoted already; a reader naming a file the
+/// scene gives does not).
+template <class F>
+auto printable_errors(F&& f) {
+  try {
+    return f();
+  } catch (const Error& e) {
+    constexpr std::size_t kWhole = std::string::npos;
+    throw Error(e.category(), detail::printable(e.argument(), kWhole),
+                detail::printable(e.rule(), kWhole));
+  }
+}
+
+Scene build(const json& root, const fs::path& base_dir);
 
 }  // namespace
 
 namespace scene_detail {
 
 json parse_document(std::string_view json_text) {
-  try {
-    return json::parse(json_text.begin(), json_text.end(), DuplicateKeyCheck{});
-  } catch (const json::exception& e) {
-    // parse_error, and out_of_range for numbers beyond double ("1e400"; found by fuzz_scene).
-    // Drop nlohmann's "[json.exception.parse_error.101] " prefix; keep line and column.
-    std::string what = e.what();
-    if (const auto close = what.find("] ");
-        what.rfind("[json.exception", 0) == 0 && close != std::string::npos) {
-      what = what.substr(close + 2);
-    }
-    fail("scene", "invalid JSON: " + what);
-  }
+  return printable_errors([&] {
+    json root;
+    DocumentBuilder builder(root);
+    json::sax_parse(json_text.begin(), json_text.end(), &builder);
+    return root;
+  });
 }
 
 Scene build_scene(const json& root, const fs::path& base_dir) {
+  return printable_errors([&] { return build(root, base_dir); });
+}
+
+}  // namespace scene_detail
+
+namespace {
+
+Scene build(const json& root, const fs::path& base_dir) {
   object_at(root, "scene");
   // "masks", "stereo", "animation", "output", "variants": src/io/scene_animation.cpp.
   check_keys(root, "",
@@ -423,7 +489,7 @@ Scene build_scene(const json& root, const fs::path& base_dir) {
   }
 
   if (const json* v = find(root, "masks")) {
-    scene.masks = parse_masks(*v, scene.volumes);
+    scene.masks = scene_detail::parse_masks(*v, scene.volumes);
   }
 
   const json& passes = array_at(require(root, "", "passes"), "passes");
@@ -441,11 +507,11 @@ Scene build_scene(const json& root, const fs::path& base_dir) {
   }
   scene.sources = builder.take_sources();
   scene.warnings = std::move(builder.warnings());
-  parse_scene_extensions(root, scene);
+  scene_detail::parse_scene_extensions(root, scene);
   return scene;
 }
 
-}  // namespace scene_detail
+}  // namespace
 
 Scene parse_scene(std::string_view json_text, const fs::path& base_dir) {
   return scene_detail::build_scene(scene_detail::parse_document(json_text), base_dir);

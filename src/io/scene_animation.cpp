@@ -27,12 +27,14 @@ using nlohmann::json;
 using json_fields::array_at;
 using json_fields::boolean;
 using json_fields::check_keys;
+using json_fields::echo;
 using json_fields::element;
 using json_fields::fail;
 using json_fields::find;
 using json_fields::finite_float;
 using json_fields::got;
 using json_fields::integer;
+using json_fields::key_list;
 using json_fields::member;
 using json_fields::number;
 using json_fields::object_at;
@@ -51,13 +53,13 @@ Mask half_space(const json& j, const std::string& path) {
   const std::string axis_path = member(path, "axis");
   const std::string axis = string_at(require(j, path, "axis"), axis_path);
   if (axis != "x" && axis != "y" && axis != "z") {
-    fail(axis_path, "must be \"x\", \"y\" or \"z\", got \"" + axis + "\"");
+    fail(axis_path, "must be \"x\", \"y\" or \"z\", got " + detail::quoted(axis));
   }
   bool positive = true;
   if (const json* s = find(j, "side")) {
     const std::string side = string_at(*s, member(path, "side"));
     if (side != "+" && side != "-") {
-      fail(member(path, "side"), "must be \"+\" or \"-\", got \"" + side + "\"");
+      fail(member(path, "side"), "must be \"+\" or \"-\", got " + detail::quoted(side));
     }
     positive = side == "+";
   }
@@ -65,7 +67,7 @@ Mask half_space(const json& j, const std::string& path) {
   if (const json* a = find(j, "at")) {
     const double v = number(*a, member(path, "at"));
     if (v < -1.0 || v > 1.0) {
-      fail(member(path, "at"), "is in box units and must be in [-1, 1], got " + a->dump());
+      fail(member(path, "at"), "is in box units and must be in [-1, 1], got " + echo(*a));
     }
     at = static_cast<float>(v);
   }
@@ -81,33 +83,37 @@ class MaskBuilder {
               const std::map<std::string, Volume>& volumes)
       : defs_(no_definitions), volumes_(volumes), built_(built) {}
 
-  /// The named mask, built (once) from its definition.
-  const Mask& named(const std::string& name, const std::string& ref_path) {
+  /// The named mask, built (once) from its definition. `depth`: the operations around the
+  /// reference (see expression()).
+  const Mask& named(const std::string& name, const std::string& ref_path, int depth = 0) {
     if (const auto it = built_.find(name); it != built_.end()) return it->second;
     const auto def = defs_.find(name);
     if (def == defs_.end()) {
       std::set<std::string> names;
       for (const auto& item : defs_.items()) names.insert(item.key());
       for (const auto& [n, mask] : built_) names.insert(n);
-      std::string declared;
-      for (const std::string& n : names) declared += (declared.empty() ? "" : ", ") + n;
-      fail(ref_path, "unknown mask \"" + name + "\" (declared: " +
-                         (declared.empty() ? std::string("none") : declared) + ")");
+      fail(ref_path, "unknown mask " + detail::quoted(name) + " (declared: " +
+                         (names.empty() ? "none" : detail::printable_list(names)) + ")");
     }
-    if (!building_.insert(name).second) fail(ref_path, "mask \"" + name + "\" refers to itself");
-    Mask m = expression(*def, member("masks", name));
+    if (!building_.insert(name).second) {
+      fail(ref_path, "mask " + detail::quoted(name) + " refers to itself");
+    }
+    Mask m = expression(*def, member("masks", name), depth);
     building_.erase(name);
     return built_.emplace(name, std::move(m)).first->second;
   }
 
   /// A name (string) or an inline expression (object).
-  Mask operand(const json& j, const std::string& path) {
-    if (j.is_string()) return named(j.get<std::string>(), path);
-    if (j.is_object()) return expression(j, path);
+  Mask operand(const json& j, const std::string& path, int depth) {
+    if (j.is_string()) return named(j.get<std::string>(), path, depth);
+    if (j.is_object()) return expression(j, path, depth);
     fail(path, "expected a mask name or a mask object, " + got(j));
   }
 
-  Mask expression(const json& j, const std::string& path) {
+  /// `depth`: the union, intersect and subtract operations this expression is an operand of,
+  /// counting through names (a chain of masks each using the next by name is as deep as its
+  /// length, however shallow the JSON).
+  Mask expression(const json& j, const std::string& path, int depth = 0) {
     object_at(j, path);
     if (j.size() != 1) {
       fail(path, "a mask is exactly one of: threshold, half_space, union, intersect, subtract");
@@ -127,11 +133,20 @@ class MaskBuilder {
       return Mask::threshold(v, above);
     }
     if (key == "half_space") return half_space(value, at);
+    // An operation combines at least 2 masks and each operation around it adds at least one
+    // more, so kMaxOperationDepth + 1 nested operations combine more volumes than a mask may:
+    // stopped before building (and recursing into) them.
+    if (depth >= kMaxOperationDepth) {
+      fail(at, "is operation " + std::to_string(depth + 1) +
+                   " nested in one mask (counting masks used by name); a mask combines at most " +
+                   std::to_string(Mask::kMaxLeaves) + " volumes, so at most " +
+                   std::to_string(kMaxOperationDepth) + " operations can nest");
+    }
     array_at(value, at);
     if (value.size() < 2) fail(at, "needs at least 2 masks, got " + std::to_string(value.size()));
-    Mask m = operand(value[0], element(at, 0));
+    Mask m = operand(value[0], element(at, 0), depth + 1);
     for (std::size_t i = 1; i < value.size(); ++i) {
-      const Mask rhs = operand(value[i], element(at, i));
+      const Mask rhs = operand(value[i], element(at, i), depth + 1);
       try {
         m = key == "union" ? m.unite(rhs) : key == "intersect" ? m.intersect(rhs) : m.subtract(rhs);
       } catch (const Error& e) {
@@ -144,6 +159,8 @@ class MaskBuilder {
   std::map<std::string, Mask> take() { return std::move(built_); }
 
  private:
+  static constexpr int kMaxOperationDepth = Mask::kMaxLeaves - 1;
+
   const json& defs_;
   const std::map<std::string, Volume>& volumes_;
   std::map<std::string, Mask> built_;
@@ -164,12 +181,12 @@ StereoOptions parse_stereo(const json& j, const Camera& camera) {
     } else if (mode == "side_by_side") {
       s.mode = StereoMode::side_by_side;
     } else {
-      fail("stereo.mode", "must be \"anaglyph\" or \"side_by_side\", got \"" + mode + "\"");
+      fail("stereo.mode", "must be \"anaglyph\" or \"side_by_side\", got " + detail::quoted(mode));
     }
   }
   if (const json* x = find(j, "x_offset")) {
     s.x_offset = finite_float(*x, "stereo.x_offset");
-    if (s.x_offset < 0.0f) fail("stereo.x_offset", "must be >= 0, got " + x->dump());
+    if (s.x_offset < 0.0f) fail("stereo.x_offset", "must be >= 0, got " + echo(*x));
   }
   if (camera.x_offset != 0.0f) {
     fail("camera.x_offset",
@@ -194,7 +211,8 @@ OutputOptions parse_output(const json& j, bool animated) {
     } else if (v == "none") {
       o.normalize = Normalization::none;
     } else {
-      fail("output.normalize", "must be \"image\", \"sequence\" or \"none\", got \"" + v + "\"");
+      fail("output.normalize",
+           "must be \"image\", \"sequence\" or \"none\", got " + detail::quoted(v));
     }
   }
   const json* sqrt_key = find(j, "sqrt");
@@ -205,12 +223,12 @@ OutputOptions parse_output(const json& j, bool animated) {
   if (sqrt_key != nullptr && boolean(*sqrt_key, "output.sqrt")) o.gamma = 0.5;
   if (gamma_key != nullptr) {
     o.gamma = number(*gamma_key, "output.gamma");
-    if (!(o.gamma > 0.0)) fail("output.gamma", "must be > 0, got " + gamma_key->dump());
+    if (!(o.gamma > 0.0)) fail("output.gamma", "must be > 0, got " + echo(*gamma_key));
   }
   if (const json* c = find(j, "complement")) o.complement = boolean(*c, "output.complement");
   if (const json* f = find(j, "fps")) {
     const double fps = number(*f, "output.fps");
-    if (!(fps > 0.0 && fps <= 1000.0)) fail("output.fps", "must be in (0, 1000], got " + f->dump());
+    if (!(fps > 0.0 && fps <= 1000.0)) fail("output.fps", "must be in (0, 1000], got " + echo(*f));
     o.fps = fps;
   }
   if (const json* p = find(j, "png_frames")) {
@@ -290,7 +308,7 @@ Animation parse_animation(const json& j, const Scene& scene) {
   if (const json* f = find(j, "fps")) {
     a.fps = number(*f, "animation.fps");
     if (!(a.fps > 0.0 && a.fps <= 1000.0)) {
-      fail("animation.fps", "must be in (0, 1000], got " + f->dump());
+      fail("animation.fps", "must be in (0, 1000], got " + echo(*f));
     }
   }
   if (const json* r = find(j, "rotate_per_frame")) {
@@ -344,7 +362,7 @@ Animation parse_animation(const json& j, const Scene& scene) {
       }
       if (const json* f = find(key, "focal_length")) {
         const float v = finite_float(*f, member(at, "focal_length"));
-        if (!(v > 0.0f)) fail(member(at, "focal_length"), "must be > 0, got " + f->dump());
+        if (!(v > 0.0f)) fail(member(at, "focal_length"), "must be > 0, got " + echo(*f));
         a.camera.focal_length.push_back({frame, v});
       }
     }
@@ -381,10 +399,8 @@ MaskedFactors parse_pass_mask(const json& j, const std::string& path,
   if (m.is_string()) {
     const auto it = masks.find(m.get<std::string>());
     if (it == masks.end()) {
-      std::string declared;
-      for (const auto& [name, mask] : masks) declared += (declared.empty() ? "" : ", ") + name;
-      fail(at, "unknown mask \"" + m.get<std::string>() + "\" (declared in \"masks\": " +
-                   (declared.empty() ? std::string("none") : declared) + ")");
+      fail(at, "unknown mask " + detail::quoted(m.get_ref<const std::string&>()) +
+                   " (declared in \"masks\": " + key_list(masks) + ")");
     }
     mf.mask = it->second;
   } else if (m.is_object()) {

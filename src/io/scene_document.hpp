@@ -2,6 +2,7 @@
 // (syntax, duplicate keys), then document -> Scene (every other rule of SPEC §14).
 #pragma once
 
+#include <cstddef>
 #include <filesystem>
 #include <nlohmann/json_fwd.hpp>
 #include <string_view>
@@ -10,8 +11,14 @@
 
 namespace volren::scene_detail {
 
-/// The JSON document of a scene file. Invalid JSON and duplicate keys are Error(invalid_argument)
-/// naming "scene" (with line and column) or the duplicate's key path.
+/// How deep arrays and objects may nest in a scene file (the root object is level 1). A scene
+/// needs about 10 (a pass's inline mask of masks); code that walks a document recursively
+/// (merge patches, copies, the mask builder) then stays far from the stack's end.
+inline constexpr std::size_t kMaxNesting = 64;
+
+/// The JSON document of a scene file, read in time linear in the text. Invalid JSON, duplicate
+/// keys and nesting deeper than kMaxNesting are Error(invalid_argument) naming "scene" (with line
+/// and column) or the key path of the duplicate or of the container that nests too deep.
 nlohmann::json parse_document(std::string_view json_text);
 
 /// The Scene a document describes (its "variants" are checked, not applied); relative file

@@ -104,11 +104,10 @@ Scene SceneFile::scene(std::string_view variant) const {
       return scene_detail::build_scene(impl_->root, impl_->base_dir);
     }
     if (!has_variant(variant)) {
-      std::string names;
-      for (const std::string& n : variant_names()) names += (names.empty() ? "" : ", ") + n;
+      const std::vector<std::string> names = variant_names();
       json_fields::fail("variant",
-                        "the scene has no variant \"" + std::string(variant) +
-                            "\" (it has: " + (names.empty() ? std::string("none") : names) + ")");
+                        "the scene has no variant " + detail::quoted(variant) + " (it has: " +
+                            (names.empty() ? "none" : detail::printable_list(names)) + ")");
     }
     json patched = impl_->root;
     patched.merge_patch((*impl_->variants())[std::string(variant)]);

@@ -107,14 +107,14 @@ using json_fields::string_at;
 
 Dims dims_value(const json& j, const std::string& path) {
   if (!j.is_array() || j.size() != 3) {
-    fail(path, "expected [x, y, z] (3 integers >= 1), got " + j.dump());
+    fail(path, "expected [x, y, z] (3 integers >= 1), got " + json_fields::echo(j));
   }
   std::size_t d[3] = {};
   for (std::size_t i = 0; i < 3; ++i) {
     const json& v = j[i];
     if (!v.is_number_unsigned() || v.get<std::uint64_t>() < 1 ||
         v.get<std::uint64_t>() > (std::uint64_t{1} << 31)) {
-      fail(element(path, i), "must be an integer in [1, 2147483648], got " + v.dump());
+      fail(element(path, i), "must be an integer in [1, 2147483648], got " + json_fields::echo(v));
     }
     d[i] = static_cast<std::size_t>(v.get<std::uint64_t>());
   }
@@ -127,6 +127,11 @@ LoadedVolume read_entry(std::string_view kind, const fs::path& file, const json&
     if (const auto it = j.find("dataset"); it != j.end()) {
       dataset = string_at(*it, member(path, "dataset"));
       if (dataset.empty()) fail(member(path, "dataset"), "dataset name is empty");
+      if (dataset.size() > json_fields::kMaxFileNameBytes) {
+        fail(member(path, "dataset"),
+             "dataset name " + detail::quoted(dataset) + " is longer than " +
+                 std::to_string(json_fields::kMaxFileNameBytes) + " bytes");
+      }
     } else {
       // Convenient for single-dataset files (`volren lut OUT.h5`); ambiguous otherwise.
       const std::vector<std::string> names = list_hdf5_datasets(file);
@@ -173,8 +178,7 @@ LoadedVolume load_file_volume(const json& j, const std::string& path, const fs::
     }
   }
   const std::string file_path = member(path, kind);
-  const std::string name = string_at(j[std::string(kind)], file_path);
-  if (name.empty()) fail(file_path, "file name is empty");
+  const std::string name = json_fields::file_name(j[std::string(kind)], file_path);
   std::optional<Dims> expected;
   if (const auto it = j.find("dims"); it != j.end()) {
     expected = dims_value(*it, member(path, "dims"));

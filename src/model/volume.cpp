@@ -12,6 +12,7 @@
 #include <thread>
 #include <type_traits>
 
+#include "model/echo.hpp"
 #include "volren/error.hpp"
 #include "volren/limits.hpp"
 
@@ -40,7 +41,7 @@ SampleType parse_sample_type(const std::string& name, const std::string& argumen
   if (name == "uint16") return SampleType::uint16;
   if (name == "uint8") return SampleType::uint8;
   throw Error(ErrorCategory::invalid_argument, argument,
-              "must be one of float32, uint16, uint8, got \"" + name + "\"");
+              "must be one of float32, uint16, uint8, got " + detail::quoted(name));
 }
 
 std::size_t Dims::count() const {

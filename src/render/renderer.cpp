@@ -6,6 +6,7 @@
 #include <string>
 #include <utility>
 
+#include "model/echo.hpp"
 #include "render/backend.hpp"
 #include "render/prepare.hpp"
 #include "volren/error.hpp"
@@ -27,7 +28,7 @@ Backend parse_backend(std::string_view name, const std::string& argument) {
   if (name == "cpu") return Backend::cpu;
   if (name == "cuda") return Backend::cuda;
   throw Error(ErrorCategory::invalid_argument, argument,
-              "must be one of auto, cpu, cuda, got \"" + std::string(name) + "\"");
+              "must be one of auto, cpu, cuda, got " + detail::quoted(name));
 }
 
 bool cuda_available() {
