@@ -585,12 +585,6 @@ TEST(SceneWriter, WhatAFileCannotHoldIsAnError) {
   }
   {
     Scene s = volren::parse_scene(kMinimal, ".");
-    s.passes[0].allow_nonfinite = true;
-    expect_error([&] { (void)volren::scene_to_json(s); }, ErrorCategory::invalid_argument,
-                 "passes[0].allow_nonfinite", "no scene-file key");
-  }
-  {
-    Scene s = volren::parse_scene(kMinimal, ".");
     s.passes[0].gradient_x = s.volumes.at("v");
     expect_error([&] { (void)volren::scene_to_json(s); }, ErrorCategory::invalid_argument,
                  "passes[0].gradient", "all three or none");
@@ -975,6 +969,7 @@ class RandomScene {
       if (coin()) m["factors"] = factors();
       p["mask"] = m;
     }
+    if (coin(0.2)) p["allow_nonfinite"] = coin();
     return p;
   }
 

@@ -1,6 +1,7 @@
 // Scene files at their limits: how deep JSON may nest (64 levels) and masks may nest (3
 // operations), files of hundreds of thousands of objects, and the error messages a hostile or
-// mistyped file gets -- values cut to 80 bytes, control characters escaped.
+// mistyped file gets -- values cut to 80 bytes, control characters escaped, the keys the file
+// uses rather than C++ names.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -267,6 +268,84 @@ TEST(SceneMessages, ControlCharactersAreEscaped) {
   e = parse_error(scene_with("\"\xff\": 1,"));
   EXPECT_EQ(e.argument(), "scene");
   expect_printable(e.what());
+}
+
+TEST(SceneMessages, NanVoxelsNameThePassKeyAndHowAFileAllowsThem) {
+  ScratchDir dir;
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  const float values[2] = {nan, 1.0f};
+  std::string bytes(sizeof values, '\0');
+  std::memcpy(bytes.data(), values, sizeof values);
+  dir.write("nan.raw", bytes);
+  const std::string gradient = R"({"image": {"width": 4, "height": 3},
+    "volumes": {"v": {"constant": 0.5}, "g": {"raw": "nan.raw", "dims": [2, 1, 1],
+                "type": "float32"}},
+    "passes": [{"emission": "v", "absorption": "v", "gradient": {"x": "v", "y": "g", "z": "v"})";
+  const fs::path path = dir.write("s.json", gradient + "}]}");
+  Error e = error_of([&] { (void)SceneFile::load(path).scene(); });
+  EXPECT_EQ(e.argument(), path.string());
+  EXPECT_EQ(e.rule(),
+            "passes[0].gradient.y: has 1 NaN/Inf voxels (volume \"g\"); give the pass "
+            "\"allow_nonfinite\": true to render anyway");
+
+  const std::string masked = R"({"image": {"width": 4, "height": 3},
+    "volumes": {"v": {"constant": 0.5}, "g": {"raw": "nan.raw", "dims": [2, 1, 1],
+                "type": "float32"}},
+    "passes": [{"emission": "v", "absorption": "v",
+                "mask": {"mask": {"threshold": {"volume": "g"}}})";
+  e = error_of([&] { (void)volren::parse_scene(masked + "}]}", dir.path()); });
+  EXPECT_EQ(e.argument(), "passes[0].mask");
+  EXPECT_TRUE(contains(e.rule(), "has 1 NaN/Inf voxels in threshold volume \"g\"")) << e.what();
+
+  // With the key, the scene is built and renders with the renderer's warning.
+  const volren::Scene s =
+      volren::parse_scene(masked + R"(, "allow_nonfinite": true}]})", dir.path());
+  EXPECT_TRUE(s.passes[0].allow_nonfinite);
+  volren::Renderer r(volren::RendererOptions{volren::Backend::cpu, 1, 0});
+  (void)r.render(s.passes, s.camera, s.width, s.height);
+  bool warned = false;
+  for (const volren::Warning& w : r.take_warnings())
+    warned = warned || w.code == "nonfinite_voxels";
+  EXPECT_TRUE(warned);
+  // The writer writes it back, and only when it is set.
+  const std::string text = volren::scene_to_json(s);
+  EXPECT_TRUE(contains(text, R"("allow_nonfinite": true)")) << text;
+  EXPECT_TRUE(volren::parse_scene(text, dir.path()).passes[0].allow_nonfinite);
+  volren::Scene off = s;
+  off.passes[0].allow_nonfinite = false;
+  EXPECT_FALSE(contains(volren::scene_to_json(off), "allow_nonfinite"));
+  e = parse_error(scene_with("", R"(, "allow_nonfinite": 1)"));
+  EXPECT_EQ(e.argument(), "passes[0].allow_nonfinite");
+}
+
+TEST(SceneMessages, LibraryParametersAreNamedByTheFilesKeys) {
+  volren::set_max_host_bytes(std::size_t{1} << 20);
+  struct Restore {
+    ~Restore() { volren::set_max_host_bytes(0); }
+  } restore;
+  Error e = parse_error(
+      scene_with_volumes(R"("p": {"phantom": {"channel": "anatomy", "size": [256, 256, 64]}})"));
+  EXPECT_EQ(e.category(), ErrorCategory::out_of_host_memory);
+  EXPECT_EQ(e.argument(), "volumes.p.phantom.size") << e.what();
+  e = parse_error(scene_with_volumes(R"("h": {"henyey_greenstein": {"size": 100}})"));
+  EXPECT_EQ(e.category(), ErrorCategory::out_of_host_memory);
+  EXPECT_EQ(e.argument(), "volumes.h.henyey_greenstein.size") << e.what();
+  // Combining masks: the rule without Mask's own parameter name in front.
+  const std::string hs = R"({"half_space": {"axis": "x"}})";
+  e = parse_error(scene_with(R"("masks": {"m": {"union": [)" + repeat(hs + ", ", 4) + hs + "]}},"));
+  EXPECT_EQ(e.argument(), "masks.m.union");
+  EXPECT_EQ(e.rule(), "a mask combines at most 4 volumes, got 5");
+}
+
+TEST(SceneMessages, AReflectedCameraThatAnAnimationTurnsIsNamedWhenParsed) {
+  const std::string mirror = R"("camera": {"rotation": [[-1, 0, 0], [0, 1, 0], [0, 0, 1]]},)";
+  // Rendered still, a mirrored camera is valid.
+  (void)volren::parse_scene(scene_with(mirror), ".");
+  const Error e = parse_error(
+      scene_with(mirror + R"("animation": {"frames": 2, "rotate_per_frame": [0, 1, 0]},)"));
+  EXPECT_EQ(e.argument(), "camera.rotation");
+  EXPECT_TRUE(contains(e.rule(), "determinant +1")) << e.what();
+  EXPECT_TRUE(contains(e.rule(), "when the animation turns the camera")) << e.what();
 }
 
 }  // namespace

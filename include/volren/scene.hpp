@@ -158,7 +158,7 @@ Scene parse_scene(std::string_view json_text, const std::filesystem::path& base_
 /// matrices, floats as the shortest decimals that read back as the same floats. A value is
 /// written as it is (the parser checks it when the file is read), except what a file cannot
 /// hold: a volume without a source or outside `volumes`, a threshold mask over such a volume,
-/// a non-finite number, more than one mask in a pass, Pass::allow_nonfinite. Those throw
+/// a non-finite number, more than one mask in a pass. Those throw
 /// Error(invalid_argument) naming the key path ("volumes.NAME", "passes[0].mask").
 /// Variants and warnings are not written.
 std::string scene_to_json(const Scene& scene);

@@ -64,12 +64,24 @@ Dims dims3(const json& j, const std::string& path) {
   return d;
 }
 
-/// Runs `make`, turning a library error into one that names `path` (keeping its category).
+/// A parameter of a library call and the key of the scene entry that gives it.
+struct KeyOf {
+  std::string_view parameter;
+  std::string_view key;
+};
+
+/// Runs `make`, turning a library error into one that names `path` (keeping its category): an
+/// error naming one of the call's `parameters` names the entry's key for it instead
+/// ("volumes.p.phantom.size", not "volumes.p.phantom: dims"), any other (a reader naming its
+/// file) is prefixed with `path`.
 template <class F>
-auto at_path(const std::string& path, F&& make) {
+auto at_path(const std::string& path, F&& make, std::initializer_list<KeyOf> parameters = {}) {
   try {
     return make();
   } catch (const Error& e) {
+    for (const KeyOf& p : parameters) {
+      if (e.argument() == p.parameter) throw Error(e.category(), member(path, p.key), e.rule());
+    }
     throw Error(e.category(), path, e.what());
   }
 }
@@ -209,7 +221,8 @@ class VolumeBuilder {
       }
     }
     Volume v = at_path(
-        at, [&] { return physical ? henyey_greenstein_physical(n, g) : henyey_greenstein(n, g); });
+        at, [&] { return physical ? henyey_greenstein_physical(n, g) : henyey_greenstein(n, g); },
+        {{"n", "size"}, {"g", "g"}});
     sources_[name] =
         HenyeyGreensteinSource{n, g, physical ? HgConvention::physical : HgConvention::original};
     return v;
@@ -234,7 +247,9 @@ class VolumeBuilder {
     const PhantomKey key{options.dims.x, options.dims.y, options.dims.z, options.seed};
     auto it = phantoms_.find(key);
     if (it == phantoms_.end()) {
-      it = phantoms_.emplace(key, at_path(at, [&] { return make_phantom(options); })).first;
+      it = phantoms_
+               .emplace(key, at_path(at, [&] { return make_phantom(options); }, {{"dims", "size"}}))
+               .first;
     }
     const bool anatomy = channel == "anatomy";
     sources_[name] = PhantomSource{anatomy ? PhantomChannel::anatomy : PhantomChannel::expression,
@@ -259,13 +274,51 @@ class VolumeBuilder {
   std::vector<std::string> warnings_;
 };
 
+/// NaN/Inf voxels, which the renderer rejects too (src/render/prepare.cpp) but under the C++
+/// API's names (Pass::gradient_x) and only when it renders: checked here, so the error names the
+/// pass's key and the file's way to allow them, and a SceneFile's error names the file.
+void check_finite_voxels(const Pass& pass, const json& j, const std::string& path,
+                         const std::map<std::string, Volume>& volumes) {
+  if (pass.allow_nonfinite) return;
+  const std::string allow = "; give the pass \"allow_nonfinite\": true to render anyway";
+  const auto check_role = [&](const json& ref, const std::string& at) {
+    const std::string& name = ref.get_ref<const std::string&>();
+    if (const std::size_t n = volumes.at(name).stats().nonfinite; n > 0) {
+      fail(at, "has " + std::to_string(n) + " NaN/Inf voxels (volume " + detail::quoted(name) +
+                   ")" + allow);
+    }
+  };
+  for (const char* role : {"emission", "absorption", "reflection", "illumination"}) {
+    if (const json* v = find(j, role)) check_role(*v, member(path, role));
+  }
+  if (const json* g = find(j, "gradient"); g != nullptr && g->is_object()) {
+    for (const char* axis : {"x", "y", "z"}) {
+      check_role((*g)[axis], member(member(path, "gradient"), axis));
+    }
+  }
+  for (const MaskedFactors& mf : pass.masks) {
+    for (const Mask::Leaf& leaf : mf.mask.leaves()) {
+      const std::size_t n = leaf.volume.stats().nonfinite;
+      if (n == 0) continue;
+      std::string name;
+      for (const auto& [volume_name, volume] : volumes) {
+        if (volume.same_as(leaf.volume)) name = volume_name;
+      }
+      fail(member(path, "mask"), "has " + std::to_string(n) +
+                                     " NaN/Inf voxels in threshold volume " + detail::quoted(name) +
+                                     allow);
+    }
+  }
+}
+
 Pass parse_pass(const json& j, const std::string& path,
                 const std::map<std::string, Volume>& volumes,
                 const std::vector<Light>& scene_lights, const std::map<std::string, Mask>& masks) {
   object_at(j, path);
   check_keys(j, path,
              {"emission", "absorption", "reflection", "illumination", "factors", "color",
-              "opacity_threshold", "element_size", "gradient", "step", "lights", "mask"});
+              "opacity_threshold", "element_size", "gradient", "step", "lights", "mask",
+              "allow_nonfinite"});
   Pass pass;
   pass.emission = volume_ref(require(j, path, "emission"), member(path, "emission"), volumes);
   pass.absorption = volume_ref(require(j, path, "absorption"), member(path, "absorption"), volumes);
@@ -316,6 +369,10 @@ Pass parse_pass(const json& j, const std::string& path,
   if (const json* v = find(j, "mask")) {
     pass.masks.push_back(scene_detail::parse_pass_mask(*v, member(path, "mask"), masks, volumes));
   }
+  if (const json* v = find(j, "allow_nonfinite")) {
+    pass.allow_nonfinite = json_fields::boolean(*v, member(path, "allow_nonfinite"));
+  }
+  check_finite_voxels(pass, j, path, volumes);
   return pass;
 }
 

@@ -150,7 +150,7 @@ class MaskBuilder {
       try {
         m = key == "union" ? m.unite(rhs) : key == "intersect" ? m.intersect(rhs) : m.subtract(rhs);
       } catch (const Error& e) {
-        fail(at, e.what());
+        fail(at, e.rule());
       }
     }
     return m;
@@ -416,7 +416,20 @@ MaskedFactors parse_pass_mask(const json& j, const std::string& path,
 
 void parse_scene_extensions(const json& root, Scene& scene) {
   if (const json* v = find(root, "stereo")) scene.stereo = parse_stereo(*v, scene.camera);
-  if (const json* v = find(root, "animation")) scene.animation = parse_animation(*v, scene);
+  if (const json* v = find(root, "animation")) {
+    scene.animation = parse_animation(*v, scene);
+    // A turning camera (rotate_per_frame, keyed rotations) is interpolated as a quaternion, so
+    // its rotation must have one: a reflection fails on every frame. Frame 0 finds it now, under
+    // the key the file gives ("camera.rotate" or "camera.rotation").
+    try {
+      (void)animate_camera(scene.camera, *scene.animation, 0);
+    } catch (const Error& e) {
+      const json* camera = find(root, "camera");
+      const bool rotate = camera != nullptr && camera->is_object() && camera->contains("rotate");
+      fail(rotate ? "camera.rotate" : e.argument(),
+           e.rule() + " when the animation turns the camera (rotate_per_frame or keyed rotations)");
+    }
+  }
   scene.output.normalize = scene.animation ? Normalization::sequence : Normalization::image;
   if (const json* v = find(root, "output")) {
     scene.output = parse_output(*v, scene.animation.has_value());

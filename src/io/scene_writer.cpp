@@ -474,10 +474,7 @@ class Writer {
       m.add("factors", factors(p.masks.front().factors, member(at, "factors")));
       o.add("mask", std::move(m));
     }
-    if (p.allow_nonfinite) {
-      fail(member(path, "allow_nonfinite"),
-           "has no scene-file key (a scene's NaN or Inf voxels are always an error)");
-    }
+    if (p.allow_nonfinite) o.add("allow_nonfinite", boolean(true));
     return o;
   }
 
