@@ -1,7 +1,7 @@
 // Scene files at their limits: how deep JSON may nest (64 levels) and masks may nest (3
 // operations), files of hundreds of thousands of objects, and the error messages a hostile or
 // mistyped file gets -- values cut to 80 bytes, control characters escaped, the keys the file
-// uses rather than C++ names.
+// uses rather than C++ names -- plus output names with a stray '%'.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -347,5 +347,37 @@ TEST(SceneMessages, AReflectedCameraThatAnAnimationTurnsIsNamedWhenParsed) {
   EXPECT_TRUE(contains(e.rule(), "determinant +1")) << e.what();
   EXPECT_TRUE(contains(e.rule(), "when the animation turns the camera")) << e.what();
 }
+
+// ---------------------------------------------------------------------------------------------
+// Output names
+
+TEST(OutputNames, PercentMustBeOneIntegerConversion) {
+  using volren::OutputKind;
+  EXPECT_EQ(volren::output_kind("f_%04d.png"), OutputKind::png_sequence);
+  EXPECT_EQ(volren::output_kind("dir%x/f.png"), OutputKind::png);  // only the file name counts
+  for (const char* name :
+       {"f_%04.png", "100%.png", "f_%%d.png", "f_%s.png", "f_%d_%d.png", "f_%04d.npy%"}) {
+    const Error e = error_of([&] { (void)volren::output_kind(name); });
+    EXPECT_EQ(e.category(), ErrorCategory::invalid_argument) << name;
+    EXPECT_EQ(e.argument(), "output") << name;
+    EXPECT_TRUE(contains(e.rule(), "exactly one integer conversion")) << e.what();
+  }
+}
+
+#if defined(VOLREN_CLI_PATH)
+TEST(OutputNames, CliRejectsAMalformedPatternAndWritesNothing) {
+  ScratchDir dir;
+  const fs::path scene = dir.write("s.json", scene_with(""));
+  const volren::test::CliRun r =
+      volren::test::run_cli(dir, "render " + volren::test::shell_quote(scene.string()) + " -o " +
+                                     volren::test::shell_quote((dir / "f_%04.png").string()));
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_TRUE(contains(r.err,
+                       "--output: '%' in a file name must be exactly one integer "
+                       "conversion"))
+      << r.err;
+  EXPECT_FALSE(fs::exists(dir / "f_%04.png"));
+}
+#endif
 
 }  // namespace

@@ -73,6 +73,13 @@ OutputKind output_kind(const fs::path& out) {
     }
     return OutputKind::png_sequence;
   }
+  // A name such as f_%04.png is a mistyped pattern far more often than a wanted file name.
+  if (out.filename().string().find('%') != std::string::npos) {
+    throw Error(ErrorCategory::invalid_argument, "output",
+                "'%' in a file name must be exactly one integer conversion (%d, %Nd or %0Nd, N at "
+                "most 2 digits), which names a PNG frame sequence such as frames_%04d.png; got " +
+                    out.filename().string());
+  }
   const std::string ext = lower(out.extension().string());
   if (ext == ".npy") return OutputKind::npy;
   if (ext == ".png") return OutputKind::png;
