@@ -19,16 +19,16 @@ if(TARGET volren_cli)
   add_dependencies(volren_tests volren_cli)  # the CLI tests run the built tool
 endif()
 gtest_discover_tests(volren_tests PROPERTIES LABELS cpu DISCOVERY_TIMEOUT 60)
-# SceneScale.*: files of 300,000 objects, which a linear scene parser reads in seconds and a
-# quadratic one in minutes. The timeout is set on the discovered test by a file ctest reads
+# SceneScale.*: files of 400,000 objects, which a linear scene parser reads in seconds and a
+# quadratic one in a minute. The timeout is set on the discovered test by a file ctest reads
 # after the discovery's own (the sanitizers slow everything down about tenfold).
 if("${CMAKE_CXX_FLAGS} ${CMAKE_CXX_FLAGS_${_volren_tests_build_type}}" MATCHES "sanitize")
   set(_volren_scale_timeout 300)
 else()
-  set(_volren_scale_timeout 60)
+  set(_volren_scale_timeout 30)
 endif()
 file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/volren_tests_timeouts.cmake
-  "set_tests_properties(SceneScale.ThreeHundredThousandLightsParse PROPERTIES TIMEOUT ${_volren_scale_timeout})\n")
+  "set_tests_properties(SceneScale.FourHundredThousandLightsParse PROPERTIES TIMEOUT ${_volren_scale_timeout})\n")
 set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES
   ${CMAKE_CURRENT_BINARY_DIR}/volren_tests_timeouts.cmake)
 

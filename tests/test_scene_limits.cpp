@@ -185,12 +185,12 @@ TEST(SceneNesting, MasksNestAtMostThreeOperationsCountingNames) {
 }
 
 // ---------------------------------------------------------------------------------------------
-// Size: parsing is linear in the text. Quadratic parsing took 33 s for these 300,000 lights;
-// tests/CMakeLists.txt gives this test a timeout that only linear parsing meets (on the 2-core
-// development machine a release build parses them in about a second).
+// Size: parsing is linear in the text. tests/CMakeLists.txt gives this test a timeout that only
+// linear parsing meets: on the 2-core development machine a release build runs it in 3 s, and
+// took a minute when every object cost a scan of the array holding it.
 
-TEST(SceneScale, ThreeHundredThousandLightsParse) {
-  constexpr std::size_t kLights = 300000;
+TEST(SceneScale, FourHundredThousandLightsParse) {
+  constexpr std::size_t kLights = 400000;
   std::string lights;
   lights.reserve(kLights * 40);
   for (std::size_t i = 0; i < kLights; ++i) {
