@@ -345,7 +345,7 @@ TEST(SceneMessages, AReflectedCameraThatAnAnimationTurnsIsNamedWhenParsed) {
       scene_with(mirror + R"("animation": {"frames": 2, "rotate_per_frame": [0, 1, 0]},)"));
   EXPECT_EQ(e.argument(), "camera.rotation");
   EXPECT_TRUE(contains(e.rule(), "determinant +1")) << e.what();
-  EXPECT_TRUE(contains(e.rule(), "when the animation turns the camera")) << e.what();
+  EXPECT_TRUE(contains(e.rule(), "as the animation turns the camera")) << e.what();
 }
 
 // ---------------------------------------------------------------------------------------------

@@ -427,7 +427,7 @@ void parse_scene_extensions(const json& root, Scene& scene) {
       const json* camera = find(root, "camera");
       const bool rotate = camera != nullptr && camera->is_object() && camera->contains("rotate");
       fail(rotate ? "camera.rotate" : e.argument(),
-           e.rule() + " when the animation turns the camera (rotate_per_frame or keyed rotations)");
+           e.rule() + ", as the animation turns the camera (rotate_per_frame or keyed rotations)");
     }
   }
   scene.output.normalize = scene.animation ? Normalization::sequence : Normalization::image;
