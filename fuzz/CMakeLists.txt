@@ -40,6 +40,7 @@ function(volren_have out define)
 endfunction()
 
 volren_fuzz_target(scene fuzz_scene.cpp)
+volren_fuzz_target(scene_structure fuzz_scene_structure.cpp)
 volren_fuzz_target(raw fuzz_raw.cpp)
 volren_fuzz_target(npy fuzz_npy.cpp)
 volren_have(_hdf5 VOLREN_HAVE_HDF5)

@@ -1,6 +1,8 @@
 // Writes the seed corpora of the file-format fuzz targets (fuzz/corpus/{hdf5,tiff,nrrd,nifti})
 // with volren's own writers, plus hand-made variants the writers do not produce (other sample
-// types, ASCII encoding, scaled NIfTI). Built with the fuzz targets; run as
+// types, ASCII encoding, scaled NIfTI), and those of fuzz_scene_structure
+// (fuzz/corpus/scene_structure: one seed per kind of structure). Built with the fuzz targets;
+// run as
 //   build-fuzz/fuzz/make_seeds fuzz/corpus
 // The seeds are small on purpose: libFuzzer mutates them byte by byte.
 #include <cstdint>
@@ -8,9 +10,11 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <initializer_list>
 #include <string>
 #include <vector>
 
+#include "scene_structure.hpp"
 #include "volren/formats.hpp"
 #include "volren/volume.hpp"
 
@@ -50,6 +54,47 @@ std::string nifti1(std::int16_t datatype, std::int16_t bitpix, const std::int16_
   h[123] = static_cast<char>(units);  // xyzt_units
   std::memcpy(&h[344], "n+1\0", 4);
   return h + data;
+}
+
+// Knobs (scene_structure.hpp) and material for fuzz_scene_structure; knobs not named are 0.
+void scene_structure_seeds(const fs::path& d) {
+  using namespace volren::fuzz;
+  fs::create_directories(d);
+  struct Setting {
+    Knob knob;
+    unsigned value;
+  };
+  const auto seed = [&](const char* name, std::initializer_list<Setting> knobs,
+                        const std::string& material) {
+    std::string bytes(kKnobs, '\0');
+    for (const Setting& s : knobs) bytes[s.knob] = static_cast<char>(s.value);
+    write_bytes(d / name, bytes + material);
+  };
+  seed("plain_render", {{kFlags, kRender}}, "");
+  seed("deep_inline_mask", {{kMaskDepth, 200}}, "");
+  seed("mask_chain", {{kMaskChainLog2, 15}}, "");
+  seed("valid_mask_chain", {{kMaskChainLog2, 2}, {kFlags, kRender}}, "");
+  seed("deep_variant", {{kVariantDepth, 150}}, "");
+  seed("variant_at_the_limit", {{kVariantDepth, 60}}, "");
+  seed("deep_arrays", {{kArrayDepth, 250}}, "");
+  seed("many_lights", {{kLightsLog2, 16}}, "");
+  seed("many_volumes_unknown_reference", {{kVolumesLog2, 14}, {kStringPlace, kEmissionReference}},
+       "");
+  seed("long_reference", {{kStringLog2, 22}, {kStringPlace, kEmissionReference}}, "x");
+  seed("escapes_in_a_key", {{kStringLog2, 4}, {kStringKind, 2}, {kStringPlace, kUnknownKey}}, "");
+  seed("raw_bytes_volume_name", {{kStringLog2, 6}, {kStringKind, 1}, {kStringPlace, kVolumeName}},
+       "\x1b[2J\xff\x9b\x7f\xc2\x9b");
+  seed("c1_backend", {{kStringLog2, 5}, {kStringKind, 3}, {kStringPlace, kBackend}}, "");
+  seed("long_file_name", {{kStringLog2, 13}, {kStringPlace, kRawFileName}}, "f");
+  seed("dataset_name", {{kStringLog2, 10}, {kStringPlace, kDataset}, {kStringKind, 3}}, "");
+  seed("variant_name", {{kStringLog2, 7}, {kStringPlace, kVariantName}, {kStringKind, 1}},
+       "\x1b]0;t\x07");
+  seed("mask_name", {{kStringLog2, 3}, {kStringPlace, kMaskName}, {kFlags, kRender}}, "m");
+  seed("deep_duplicate", {{kDuplicateDepth, 40}}, "");
+  seed("nan_voxels", {{kFlags, kNanEmission | kGradient | kNanMask}}, "");
+  seed("nan_voxels_allowed",
+       {{kFlags, kNanEmission | kGradient | kNanMask | kAllowNonfinite | kRender}}, "");
+  seed("turned_mirror_stereo", {{kFlags, kTurnedMirror | kStereo}}, "");
 }
 
 }  // namespace
@@ -114,5 +159,6 @@ int main(int argc, char** argv) {
     }
     write_bytes(d / "f32", nifti1(16, 32, dims, f32_data, 1.0f, 0.0f, 0));
   }
+  scene_structure_seeds(root / "scene_structure");
   return 0;
 }
