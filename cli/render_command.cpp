@@ -74,7 +74,7 @@ auto with_flag_names(F&& call) {
   try {
     return call();
   } catch (const Error& e) {
-    for (const char* name : {"output", "frames", "frame"}) {
+    for (const char* name : {"output", "frames", "frame", "threads"}) {
       if (e.argument() == name) throw Error(e.category(), std::string("--") + name, e.rule());
     }
     throw;
@@ -154,7 +154,11 @@ RenderCommand::RenderCommand(CLI::App& app) : args_(std::make_unique<Args>()) {
       ->required();
   command_->add_option("--backend", a.backend, "auto | cpu | cuda; overrides the scene's backend")
       ->check(CLI::IsMember({"auto", "cpu", "cuda"}));
-  command_->add_option("--threads", a.threads, "CPU worker threads (0 = all hardware threads)")
+  command_
+      ->add_option("--threads", a.threads,
+                   "CPU worker threads (0 = all hardware threads); at most 4 x the hardware "
+                   "threads, within [64, 1024] (" +
+                       std::to_string(volren::max_cpu_threads()) + " here)")
       ->check(CLI::Range(0, kIntMax));
   command_->add_option("--device", a.device, "CUDA device ordinal")->check(CLI::Range(0, kIntMax));
   command_->add_option("--width", a.width, "Image width in pixels (overrides the scene)")
@@ -201,7 +205,7 @@ int RenderCommand::run() const {
       args.backend.empty() ? file.backend() : volren::parse_backend(args.backend, "--backend");
   options.threads = args.threads;
   options.device = args.device;
-  volren::Renderer renderer(options);
+  volren::Renderer renderer = with_flag_names([&] { return volren::Renderer(options); });
   renderer.set_warning_handler(
       [](const volren::Warning& w) { std::cerr << "volren: warning: " << w.message << "\n"; });
 

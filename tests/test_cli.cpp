@@ -194,6 +194,18 @@ TEST(CliPhantom, WritesVolumesAndARenderableScene) {
   EXPECT_GT(sum, 0.0);
 }
 
+// Tens of thousands of threads cannot all be created; the bound is checked before any is.
+TEST(CliRender, ThreadsAboveTheBoundExitTwoNamingTheFlag) {
+  ScratchDir dir;
+  const fs::path out = dir / "cube.npy";
+  const CliRun r =
+      run_cli(dir, "render " + shell_quote(example("constant_cube.json").string()) + " -o " +
+                       shell_quote(out.string()) + " --backend cpu --threads 100000");
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_TRUE(contains(r.err, "--threads: must be in [0, ")) << r.err;
+  EXPECT_FALSE(fs::exists(out));
+}
+
 #else
 
 TEST(Cli, NotBuilt) { GTEST_SKIP() << "volren_cli is not part of this build"; }

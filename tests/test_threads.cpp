@@ -1,12 +1,23 @@
-// The CPU backend's result does not depend on the number of worker threads (SPEC §11).
+// The CPU backend's result does not depend on the number of worker threads (SPEC §11); the
+// thread count is bounded, and a worker thread that cannot be started is an Error that leaves
+// no thread behind.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <atomic>
+#include <cerrno>
+#include <climits>
 #include <cmath>
 #include <cstring>
+#include <functional>
 #include <set>
+#include <system_error>
+#include <thread>
 #include <vector>
 
+#include "cpu/thread_pool.hpp"
 #include "volren/camera.hpp"
+#include "volren/error.hpp"
 #include "volren/illumination.hpp"
 #include "volren/image.hpp"
 #include "volren/pass.hpp"
@@ -71,6 +82,57 @@ TEST(Threads, ImageIsBitIdenticalForAnyThreadCount) {
     ASSERT_EQ(other.rgba.size(), one.rgba.size());
     EXPECT_EQ(std::memcmp(other.rgba.data(), one.rgba.data(), one.rgba.size() * sizeof(float)), 0)
         << "threads = " << threads;
+  }
+}
+
+// pthread_create fails with EAGAIN when the process reaches the system's thread limit or
+// cannot map another stack; the starter below does the same after `successes` threads.
+TEST(ThreadPool, AWorkerThatCannotStartIsAnErrorAndNoThreadIsLeft) {
+  std::atomic<int> started{0};
+  std::atomic<int> finished{0};
+  const volren::cpu::ThreadPool::ThreadStarter failing = [&](std::function<void()> run) {
+    if (started.load() == 3) throw std::system_error(EAGAIN, std::generic_category());
+    ++started;
+    return std::thread([run = std::move(run), &finished] {
+      run();
+      ++finished;
+    });
+  };
+  try {
+    volren::cpu::ThreadPool pool(8, failing);
+    ADD_FAILURE() << "the pool started without its fourth worker";
+  } catch (const volren::Error& e) {
+    EXPECT_EQ(e.category(), volren::ErrorCategory::out_of_host_memory);
+    EXPECT_EQ(e.argument(), "threads");
+    EXPECT_NE(std::string(e.what()).find("cannot start worker thread 5 of 8"), std::string::npos)
+        << e.what();
+  }
+  // The three workers that did start were stopped and joined before the error left the
+  // constructor (the caller is thread 1).
+  EXPECT_EQ(started.load(), 3);
+  EXPECT_EQ(finished.load(), 3);
+
+  // A pool made afterwards works.
+  volren::cpu::ThreadPool pool(3);
+  std::vector<int> hits(100, 0);
+  pool.parallel_for(hits.size(), [&](std::size_t i) { hits[i] += 1; });
+  EXPECT_EQ(std::vector<int>(100, 1), hits);
+}
+
+TEST(Threads, MoreThreadsThanTheBoundAreRejectedNamingThreads) {
+  const unsigned hardware = std::thread::hardware_concurrency();
+  const int bound = static_cast<int>(std::min(1024u, std::max(64u, 4u * hardware)));
+  EXPECT_EQ(volren::max_cpu_threads(), bound);
+  for (int threads : {bound + 1, 100000, INT_MAX}) {
+    try {
+      volren::Renderer renderer({.backend = volren::Backend::cpu, .threads = threads});
+      ADD_FAILURE() << "accepted " << threads << " threads";
+    } catch (const volren::Error& e) {
+      EXPECT_EQ(e.category(), volren::ErrorCategory::invalid_argument);
+      EXPECT_EQ(e.argument(), "threads");
+      EXPECT_NE(std::string(e.what()).find("[0, " + std::to_string(bound) + "]"), std::string::npos)
+          << e.what();
+    }
   }
 }
 

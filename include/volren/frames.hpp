@@ -111,7 +111,8 @@ struct SequenceOptions {
   /// may still allocate (volren/limits.hpp).
   std::size_t memory_budget = 0;
   SequenceStrategy strategy = SequenceStrategy::automatic;
-  /// Threads that finish kept frames (normalize, gamma, complement); 0: the hardware's, at most 16.
+  /// Threads that finish kept frames (normalize, gamma, complement); 0: the hardware's, at most
+  /// 16. At most max_cpu_threads() (volren/renderer.hpp).
   unsigned finishing_threads = 0;
   /// Called after every frame of every phase, on the calling thread.
   std::function<void(const SequenceProgress&)> progress{};

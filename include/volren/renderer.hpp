@@ -25,12 +25,18 @@ Backend parse_backend(std::string_view name, const std::string& argument = "back
 /// True when this build has the CUDA backend and a usable device exists.
 bool cuda_available();
 
+/// The most CPU threads a renderer (or a sequence's finishing) may ask for: 4 x the hardware
+/// threads, at least 64 and at most 1024. More threads than that only add memory and
+/// scheduling; tens of thousands cannot be created at all.
+int max_cpu_threads() noexcept;
+
 struct RendererOptions {
   /// automatic: CUDA when a usable device exists, else CPU. The environment
   /// variable VOLREN_BACKEND (auto|cpu|cuda), when set, replaces `automatic`.
   Backend backend = Backend::automatic;
-  int threads = 0;  ///< CPU worker threads; 0 = all hardware threads
-  int device = 0;   ///< CUDA device ordinal
+  /// CPU worker threads, in [0, max_cpu_threads()]; 0 = all hardware threads.
+  int threads = 0;
+  int device = 0;  ///< CUDA device ordinal
 };
 
 /// A problem that does not stop the render (negative absorption, NaN voxels

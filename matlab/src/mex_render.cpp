@@ -95,8 +95,10 @@ void cmd_new(const Call& c) {
     options.backend = volren::parse_backend(text(c.at(0, "backend"), "Backend"), "Backend");
   if (c.nrhs >= 2) {
     const double t = scalar(c.at(1, "threads"), "threads");
-    if (t < 0 || t != std::floor(t) || t > 4096) {
-      invalid("threads", "must be an integer in [0, 4096] (0 = all), got " + std::to_string(t));
+    // The upper bound (volren::max_cpu_threads) is the Renderer's to check.
+    if (t < 0 || t != std::floor(t) || t > 2147483647.0) {
+      invalid("threads",
+              "must be an integer >= 0 (0 = all hardware threads), got " + std::to_string(t));
     }
     options.threads = static_cast<int>(t);
   }

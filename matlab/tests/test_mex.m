@@ -10,6 +10,7 @@
 %!error <not a live renderer> volren_mex('render', uint64(1), struct(), uint64([]), [])
 %!error id=volren:invalidArgument volren_mex('new', 'gpu')
 %!error id=volren:invalidArgument volren_mex('new', 'cpu', -1)
+%!error <threads: must be in \[0, > volren_mex('new', 'cpu', 100000)
 %!error id=volren:invalidArgument volren_mex('resize', single(ones(2, 2, 2)), [0 1 1])
 %!error id=volren:invalidArgument volren_mex('resize', ones(2, 2, 2), [1 1 1])
 %!error id=volren:invalidArgument volren_mex('grad', {1})

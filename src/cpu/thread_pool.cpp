@@ -2,23 +2,47 @@
 #include "cpu/thread_pool.hpp"
 
 #include <algorithm>
+#include <string>
+#include <system_error>
+
+#include "volren/error.hpp"
 
 namespace volren::cpu {
 
-ThreadPool::ThreadPool(int threads) {
+ThreadPool::ThreadPool(int threads, const ThreadStarter& start) {
   int n = threads > 0 ? threads : static_cast<int>(std::thread::hardware_concurrency());
   n = std::max(n, 1);
   workers_.reserve(static_cast<std::size_t>(n - 1));
-  for (int i = 1; i < n; ++i) workers_.emplace_back([this] { worker_loop(); });
+  for (int i = 1; i < n; ++i) {
+    try {
+      if (start) {
+        workers_.push_back(start([this] { worker_loop(); }));
+      } else {
+        workers_.emplace_back([this] { worker_loop(); });
+      }
+    } catch (const std::system_error& e) {
+      // The constructor does not finish, so the destructor will not run: the workers started
+      // so far wait on wake_ and must be stopped here, or destroying wake_ would wait for them
+      // forever (and destroying a joinable std::thread aborts).
+      stop_workers();
+      throw Error(ErrorCategory::out_of_host_memory, "threads",
+                  "cannot start worker thread " + std::to_string(i + 1) + " of " +
+                      std::to_string(n) + " (" + e.code().message() +
+                      "); the system has no resources for more threads, ask for fewer");
+    }
+  }
 }
 
-ThreadPool::~ThreadPool() {
+ThreadPool::~ThreadPool() { stop_workers(); }
+
+void ThreadPool::stop_workers() {
   {
     std::lock_guard lock(mutex_);
     stop_ = true;
   }
   wake_.notify_all();
   for (auto& t : workers_) t.join();
+  workers_.clear();
 }
 
 void ThreadPool::run_chunk() {

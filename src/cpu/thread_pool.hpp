@@ -9,8 +9,8 @@
 
 #include <atomic>
 #include <condition_variable>
-#include <cstdint>
 #include <cstddef>
+#include <cstdint>
 #include <exception>
 #include <functional>
 #include <mutex>
@@ -21,8 +21,14 @@ namespace volren::cpu {
 
 class ThreadPool {
  public:
-  /// `threads` = total threads including the caller; 0 = hardware concurrency.
-  explicit ThreadPool(int threads);
+  /// Starts a thread running its argument; the default constructs a std::thread. Tests pass one
+  /// that fails, as pthread_create does when the process runs out of threads or memory.
+  using ThreadStarter = std::function<std::thread(std::function<void()>)>;
+
+  /// `threads` = total threads including the caller; 0 = hardware concurrency. A worker that
+  /// cannot be started throws Error(out_of_host_memory, "threads") after the workers already
+  /// started have been stopped and joined.
+  explicit ThreadPool(int threads, const ThreadStarter& start = {});
   ~ThreadPool();
   ThreadPool(const ThreadPool&) = delete;
   ThreadPool& operator=(const ThreadPool&) = delete;
@@ -33,8 +39,9 @@ class ThreadPool {
  private:
   void worker_loop();
   void run_chunk();
+  /// Wakes every worker to return and joins it.
+  void stop_workers();
 
-  std::vector<std::thread> workers_;
   std::mutex mutex_;
   std::condition_variable wake_;
   std::condition_variable done_;
@@ -45,6 +52,9 @@ class ThreadPool {
   std::size_t finished_ = 0;  ///< workers done with the current generation
   bool stop_ = false;
   std::exception_ptr error_;
+  // Last, so it is destroyed first: the condition variables above must outlive every worker
+  // waiting on them.
+  std::vector<std::thread> workers_;
 };
 
 }  // namespace volren::cpu

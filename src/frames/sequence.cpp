@@ -13,6 +13,7 @@
 #include <future>
 #include <span>
 #include <string>
+#include <system_error>
 #include <thread>
 #include <utility>
 #include <vector>
@@ -92,10 +93,16 @@ int finish_kept(const std::vector<float>& kept, int channels, int count, int fir
     std::vector<std::future<void>> work;
     for (int k = 0; k < n; ++k) {
       const float* src = kept.data() + frame_floats * static_cast<std::size_t>(b + k);
-      work.push_back(std::async(std::launch::async, [&, k, src] {
+      const auto finish = [&, k, src] {
         finished[static_cast<std::size_t>(k)] =
             finish_frame(kept_image(src, channels, w, h), output, range);
-      }));
+      };
+      try {
+        work.push_back(std::async(std::launch::async, finish));
+      } catch (const std::system_error&) {
+        // No thread could be started (the system's limit): this thread finishes the frame.
+        work.push_back(std::async(std::launch::deferred, finish));
+      }
     }
     for (std::future<void>& done : work) done.get();  // rethrows a frame's error
     for (int k = 0; k < n; ++k) {
@@ -175,6 +182,11 @@ SequenceReport render_sequence(Renderer& renderer, const Scene& scene, FrameSink
     fail("frames", "must be A:B with 0 <= A < B <= " + std::to_string(total) +
                        " (frames 0-based, B excluded), got " + std::to_string(options.first) + ":" +
                        std::to_string(report.last));
+  }
+  if (options.finishing_threads > static_cast<unsigned>(max_cpu_threads())) {
+    fail("finishing_threads", "must be in [0, " + std::to_string(max_cpu_threads()) +
+                                  "] (0 = the hardware threads, at most 16), got " +
+                                  std::to_string(options.finishing_threads));
   }
   const int first = report.first;
   const int last = report.last;

@@ -1,9 +1,11 @@
 // Renderer: backend selection, validation, warnings.
 #include "volren/renderer.hpp"
 
+#include <algorithm>
 #include <cstdlib>
 #include <set>
 #include <string>
+#include <thread>
 #include <utility>
 
 #include "render/backend.hpp"
@@ -15,9 +17,12 @@ namespace volren {
 
 const char* to_string(Backend backend) noexcept {
   switch (backend) {
-    case Backend::automatic: return "auto";
-    case Backend::cpu: return "cpu";
-    case Backend::cuda: return "cuda";
+    case Backend::automatic:
+      return "auto";
+    case Backend::cpu:
+      return "cpu";
+    case Backend::cuda:
+      return "cuda";
   }
   return "auto";
 }
@@ -28,6 +33,11 @@ Backend parse_backend(std::string_view name, const std::string& argument) {
   if (name == "cuda") return Backend::cuda;
   throw Error(ErrorCategory::invalid_argument, argument,
               "must be one of auto, cpu, cuda, got \"" + std::string(name) + "\"");
+}
+
+int max_cpu_threads() noexcept {
+  const unsigned hardware = std::thread::hardware_concurrency();  // 0 when unknown
+  return static_cast<int>(std::clamp(4u * std::min(hardware, 1024u), 64u, 1024u));
 }
 
 bool cuda_available() {
@@ -47,9 +57,12 @@ std::unique_ptr<detail::BackendImpl> make_backend(const RendererOptions& options
       choice = parse_backend(env, "VOLREN_BACKEND");
     }
   }
-  if (options.threads < 0) {
+  if (options.threads < 0 || options.threads > max_cpu_threads()) {
     throw Error(ErrorCategory::invalid_argument, "threads",
-                "must be >= 0 (0 = all hardware threads), got " + std::to_string(options.threads));
+                "must be in [0, " + std::to_string(max_cpu_threads()) +
+                    "] (0 = all hardware threads; the bound is 4 x the hardware threads, " +
+                    std::to_string(std::thread::hardware_concurrency()) +
+                    " here, within [64, 1024]), got " + std::to_string(options.threads));
   }
   if (choice == Backend::automatic) choice = cuda_available() ? Backend::cuda : Backend::cpu;
   if (choice == Backend::cuda) {
@@ -93,9 +106,9 @@ Image Renderer::render(std::span<const Pass> passes, const Camera& camera, int w
 
 void Renderer::render_into(std::span<const Pass> passes, const Camera& camera, int width,
                            int height, Image& out) {
-  const detail::PreparedScene scene = detail::prepare_scene(
-      passes, camera, width, height, impl_->max_image_dimension(),
-      [this](Warning w) { warn(std::move(w)); });
+  const detail::PreparedScene scene =
+      detail::prepare_scene(passes, camera, width, height, impl_->max_image_dimension(),
+                            [this](Warning w) { warn(std::move(w)); });
   if (out.width != width || out.height != height ||
       out.rgba.size() != static_cast<std::size_t>(width) * height * 4) {
     check_host_allocation(static_cast<std::size_t>(width) * static_cast<std::size_t>(height),
