@@ -244,7 +244,8 @@ int RenderCommand::run() const {
   bar.finish();
   if (report.sequence.cancelled) {
     std::cerr << "volren: interrupted: " << kept_text(report, out) << "\n";
-    return 128 + SignalHandlers::received();  // as shells report a signal: 130 INT, 143 TERM
+    // As shells report a signal: 130 INT, 143 TERM, 129 HUP.
+    return 128 + SignalHandlers::received();
   }
   if (args.verbose) print_verbose(renderer, scene, report);
   return 0;

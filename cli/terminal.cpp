@@ -13,6 +13,10 @@ namespace {
 
 volatile std::sig_atomic_t g_signal = 0;
 
+// SIGHUP: the terminal closed (or the ssh session dropped) under a long render; it stops like
+// SIGTERM, keeping the frames rendered, instead of killing the process mid-write.
+constexpr int kStopSignals[] = {SIGINT, SIGTERM, SIGHUP};
+
 extern "C" void on_signal(int signal) {
   g_signal = signal;
   std::signal(signal, SIG_DFL);  // a second Ctrl-C ends the process at once
@@ -58,13 +62,11 @@ void ProgressBar::finish() {
 
 SignalHandlers::SignalHandlers() {
   g_signal = 0;
-  std::signal(SIGINT, on_signal);
-  std::signal(SIGTERM, on_signal);
+  for (int s : kStopSignals) std::signal(s, on_signal);
 }
 
 SignalHandlers::~SignalHandlers() {
-  std::signal(SIGINT, SIG_DFL);
-  std::signal(SIGTERM, SIG_DFL);
+  for (int s : kStopSignals) std::signal(s, SIG_DFL);
 }
 
 int SignalHandlers::received() { return static_cast<int>(g_signal); }

@@ -1,5 +1,5 @@
 // What `volren render` shows and hears on the terminal: a one-line progress bar on stderr, and
-// SIGINT/SIGTERM turned into a request to stop between frames.
+// SIGINT/SIGTERM/SIGHUP turned into a request to stop between frames.
 #pragma once
 
 #include <string>
@@ -28,9 +28,9 @@ class ProgressBar {
   double phase_start_ = 0.0;
 };
 
-/// While one exists, SIGINT and SIGTERM only record the signal (received()); a second one ends
-/// the process at once. The default handlers come back however the render ends, so an error
-/// leaves no handler behind that swallows Ctrl-C.
+/// While one exists, SIGINT, SIGTERM and SIGHUP only record the signal (received()); a second
+/// one ends the process at once. The default handlers come back however the render ends, so an
+/// error leaves no handler behind that swallows Ctrl-C.
 class SignalHandlers {
  public:
   SignalHandlers();

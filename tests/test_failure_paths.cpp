@@ -415,12 +415,28 @@ std::string kept_message(const fs::path& pattern, std::size_t frames) {
          pattern.string() + " (f_0000.png" + (frames > 1 ? std::string(" to ") + last : "") + ")";
 }
 
+/// True once `dir` holds a file whose name starts with `prefix` (a frame's temporary: the
+/// frames of a sequence are renamed into place when it is closed).
+bool has_file_starting(const ScratchDir& dir, const std::string& prefix) {
+  for (const auto& e : fs::directory_iterator(dir.path())) {
+    if (e.path().filename().string().rfind(prefix, 0) == 0) return true;
+  }
+  return false;
+}
+
+/// True once frame 1 of f_%04d.png is written: it waits in a temporary of its own until the
+/// sequence is closed (or, written directly, is a PNG).
+bool second_frame_written(const ScratchDir& dir) {
+  return has_file_starting(dir, "f_0001.png.tmp-") ||
+         complete_png(ScratchDir::read(dir / "f_0001.png"));
+}
+
 TEST(CliInterrupt, PngSequenceStopsAfterACompleteFrameWithStatus130) {
   ScratchDir dir;
   const fs::path scene = dir.write("movie.json", slow_movie_scene());
   const fs::path pattern = dir / "f_%04d.png";
   const Interrupted r =
-      interrupt_cli(dir, scene, pattern, [&] { return fs::exists(dir / "f_0001.png"); });
+      interrupt_cli(dir, scene, pattern, [&] { return second_frame_written(dir); });
   EXPECT_EQ(r.term_signal, 0) << "killed by signal " << r.term_signal << "; " << r.err;
   EXPECT_EQ(r.exit_code, 130) << r.err;  // 128 + SIGINT, as shells report it
   // Every frame on disk is whole, the frames are 0..n-1 without gaps, the run stopped early,
@@ -430,6 +446,20 @@ TEST(CliInterrupt, PngSequenceStopsAfterACompleteFrameWithStatus130) {
   EXPECT_LT(frames, 2000u);
   const std::string expected = kept_message(pattern, frames);
   EXPECT_TRUE(contains(r.err, expected)) << "expected \"" << expected << "\" in: " << r.err;
+}
+
+// SIGHUP (the terminal or the ssh session went away) stops the render like SIGTERM.
+TEST(CliInterrupt, HangupStopsLikeTerminateWithStatus129) {
+  ScratchDir dir;
+  const fs::path scene = dir.write("movie.json", slow_movie_scene());
+  const fs::path pattern = dir / "f_%04d.png";
+  const Interrupted r = interrupt_cli(
+      dir, scene, pattern, [&] { return second_frame_written(dir); }, SIGHUP);
+  EXPECT_EQ(r.term_signal, 0) << "killed by signal " << r.term_signal << "; " << r.err;
+  EXPECT_EQ(r.exit_code, 129) << r.err;  // 128 + SIGHUP
+  const std::size_t frames = whole_frames(dir);
+  EXPECT_GE(frames, 2u);
+  EXPECT_TRUE(contains(r.err, kept_message(pattern, frames))) << r.err;
 }
 
 // Sequence normalization keeps every frame until the last is rendered; an interrupt then
@@ -495,6 +525,32 @@ TEST(CliInterrupt, Mp4KeepsTheFramesEncodedAndLeavesNoTemporary) {
   std::vector<std::string> names = listing(dir.path());
   std::sort(names.begin(), names.end());
   EXPECT_EQ(names, (std::vector<std::string>{"movie.json", "movie.mp4"}));
+}
+
+// SIGKILL cannot be caught: the encoder's temporary stays behind. The next render of the same
+// movie removes it, since its process no longer exists.
+TEST(CliInterrupt, AKilledRenderLeavesATemporaryTheNextRenderRemoves) {
+  if (!volren::MovieWriter::mp4_supported()) GTEST_SKIP() << "no MP4 support in this build";
+  ScratchDir dir;
+  const fs::path scene = dir.write("movie.json", slow_movie_scene());
+  const fs::path out = dir.write("movie.mp4", kGood);
+  const Interrupted r = interrupt_cli(
+      dir, scene, out, [&] { return has_file_starting(dir, "movie.mp4.tmp-"); }, SIGKILL);
+  EXPECT_EQ(r.term_signal, SIGKILL) << r.err;
+  std::vector<std::string> names = listing(dir.path());
+  std::sort(names.begin(), names.end());
+  ASSERT_EQ(names.size(), 3u);
+  EXPECT_EQ(names[2].rfind("movie.mp4.tmp-", 0), 0u) << names[2];
+  EXPECT_EQ(ScratchDir::read(out), kGood);
+
+  const volren::test::CliRun again =
+      volren::test::run_cli(dir, "render " + shell_quote(scene.string()) + " -o " +
+                                     shell_quote(out.string()) + " --frames 0:2 --threads 1");
+  EXPECT_EQ(again.exit_code, 0) << again.err;
+  names = listing(dir.path());
+  std::sort(names.begin(), names.end());
+  EXPECT_EQ(names, (std::vector<std::string>{"movie.json", "movie.mp4"}));
+  EXPECT_NE(ScratchDir::read(out), kGood);
 }
 
 #endif  // VOLREN_CLI_PATH

@@ -232,8 +232,10 @@ TEST(MovieWriterMp4, DecodesToTheFramesColoursAndRateWritten) {
       // Until close() only the temporary exists.
       EXPECT_FALSE(fs::exists(target));
     }
-    EXPECT_EQ(listing(dir.path()),
-              std::vector<std::string>{"grey.mp4.tmp-" + std::to_string(::getpid())});
+    const std::vector<std::string> names = listing(dir.path());
+    ASSERT_EQ(names.size(), 1u);
+    EXPECT_EQ(names[0].rfind("grey.mp4.tmp-" + std::to_string(::getpid()) + ".", 0), 0u)
+        << names[0];
     movie.close();
     EXPECT_EQ(movie.frames_written(), kFrames);
   }
@@ -311,6 +313,28 @@ TEST(MovieWriterMp4, UnclosedOrEmptyMovieLeavesNothing) {
     movie.add_frame(flat(16, 16, 0.5f, 0.5f, 0.5f));
   }
   EXPECT_EQ(ScratchDir::read(keep), "old");
+}
+
+// Two writers of one path at once (two movies started in one MATLAB session): each encodes
+// into a temporary of its own, each close() succeeds, and the file is the movie closed last,
+// frame for frame.
+TEST(MovieWriterMp4, TwoWritersOfOnePathEachCommitTheirOwnFrames) {
+  ScratchDir dir;
+  const fs::path target = dir / "same.mp4";
+  MovieWriter a(target, 32, 16, 24.0);
+  MovieWriter b(target, 32, 16, 24.0);
+  for (int k = 0; k < 5; ++k) {
+    if (k < 2) a.add_frame(flat(32, 16, 0.9f, 0.1f, 0.1f));
+    b.add_frame(flat(32, 16, 0.1f, 0.1f, 0.9f));
+  }
+  a.close();
+  EXPECT_EQ(decode(target).frames, 2);
+  b.close();
+  const Decoded d = decode(target);
+  EXPECT_EQ(d.frames, 5);
+  ASSERT_EQ(d.images.size(), 5u);
+  for (int k = 0; k < 5; ++k) EXPECT_NEAR(d.images[k].mean(2), level(0.9f), 3.0) << k;
+  EXPECT_EQ(listing(dir.path()), std::vector<std::string>{"same.mp4"});
 }
 
 #endif  // VOLREN_HAVE_LIBAV

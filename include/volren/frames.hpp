@@ -172,8 +172,9 @@ struct RenderFileReport {
 };
 
 /// Renders `scene` into `path`: an image (.npy, .png) of one frame, or a movie (.mp4, a PNG
-/// pattern) of an animated scene's frames. A cancelled movie keeps the frames delivered so far
-/// (report.sequence.cancelled).
+/// pattern) of an animated scene's frames. The target is checked first (its directory exists
+/// and is writable; it is not a directory), before anything is rendered. A cancelled movie
+/// keeps the frames delivered so far (report.sequence.cancelled).
 RenderFileReport render_file(Renderer& renderer, const Scene& scene,
                              const std::filesystem::path& path,
                              const RenderFileOptions& options = {});

@@ -1,10 +1,10 @@
 // Image and volume files: NPY (rendered images), PNG (viewable images) and raw volumes.
 //
-// Every writer writes to a temporary file next to the target (`<name>.tmp-<pid>`) and renames
-// it over the target only once everything was written, so a failed write never leaves a
-// truncated file behind and never clobbers an existing good one. Errors are volren::Error:
-// category io when a file cannot be opened, read or written, invalid_argument when its
-// contents (or the object to be written) break a rule; the message always names the file.
+// Every writer writes to a temporary file next to the target (`<name>.tmp-<pid>.<n>`, with the
+// target's permissions) and renames it over the target only once everything was written, so a
+// failed write never leaves a truncated file behind and never clobbers an existing good one. Errors
+// are volren::Error: category io when a file cannot be opened, read or written, invalid_argument
+// when its contents (or the object to be written) break a rule; the message always names the file.
 #pragma once
 
 #include <filesystem>

@@ -6,6 +6,7 @@
 #include <string>
 #include <system_error>
 
+#include "io/atomic_file.hpp"
 #include "volren/error.hpp"
 #include "volren/frames.hpp"
 #include "volren/io.hpp"
@@ -96,12 +97,8 @@ RenderFileReport render_file(Renderer& renderer, const Scene& scene, const fs::p
   // Checked before the (possibly long) render; the writers still report anything else.
   report.kind = output_kind(out);
   report.total_frames = frame_count(scene);
-  const fs::path dir = out.parent_path();
-  std::error_code ec;
-  if (!dir.empty() && !fs::is_directory(dir, ec)) {
-    throw Error(ErrorCategory::io, out.string(),
-                "cannot write: directory " + dir.string() + " does not exist");
-  }
+  // A directory that is missing or not writable, or a target that is a directory.
+  io_detail::check_output_target(out);
   const bool movie = report.kind == OutputKind::mp4 || report.kind == OutputKind::png_sequence;
   const SequenceOptions& seq = options.sequence;
   if (movie && !scene.animation) {

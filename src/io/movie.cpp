@@ -366,7 +366,7 @@ struct MovieWriter::Impl {
 
   void open_mp4() {
     quiet_libav();
-    temporary = io_detail::temporary_path(path);
+    temporary = io_detail::create_temporary(path);
     const std::string tmp = temporary.string();
     t_last_av_error.clear();
     int rc = avformat_alloc_output_context2(&format, nullptr, "mp4", tmp.c_str());

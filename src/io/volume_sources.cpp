@@ -24,7 +24,7 @@ using nlohmann::json;
 
 TemporaryOutput::TemporaryOutput(fs::path target) : target_(std::move(target)) {
   check_output_target(target_);
-  temporary_ = temporary_path(target_, true);
+  temporary_ = create_temporary(target_, true);
 }
 
 TemporaryOutput::~TemporaryOutput() {

@@ -1,0 +1,313 @@
+// What the writers leave on disk around the file they write: a replaced file keeps its
+// permissions; every writer has a temporary of its own; temporaries of killed processes are
+// removed by the next writer of the same target, and nothing else is; the frames of a PNG
+// sequence and a movie's companion PNGs appear when the movie is closed, and a sequence leaves
+// no frame of an earlier one mixed with its own; HDF5 datasets are written into or replaced
+// when asked but groups never; targets are checked before a render starts.
+#include <gtest/gtest.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cstdint>
+#include <filesystem>
+#include <functional>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "io/atomic_file.hpp"
+#include "support/scratch_dir.hpp"
+#include "volren/error.hpp"
+#include "volren/formats.hpp"
+#include "volren/frames.hpp"
+#include "volren/io.hpp"
+#include "volren/movie.hpp"
+#include "volren/scene.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+using volren::Error;
+using volren::ErrorCategory;
+using volren::Image;
+using volren::MovieWriter;
+using volren::Scene;
+using volren::Volume;
+using volren::test::ScratchDir;
+
+constexpr const char* kOld = "a file of an earlier render\n";
+
+bool contains(const std::string& s, const std::string& part) {
+  return s.find(part) != std::string::npos;
+}
+
+std::vector<std::string> listing(const fs::path& dir) {
+  std::vector<std::string> names;
+  for (const auto& e : fs::directory_iterator(dir)) names.push_back(e.path().filename().string());
+  std::sort(names.begin(), names.end());
+  return names;
+}
+
+mode_t mode_of(const fs::path& p) {
+  struct stat st {};
+  EXPECT_EQ(::stat(p.c_str(), &st), 0) << p;
+  return st.st_mode & 07777;
+}
+
+mode_t current_umask() {
+  const mode_t m = ::umask(022);
+  ::umask(m);
+  return m;
+}
+
+Image gradient_image(int w, int h) {
+  Image img(w, h);
+  for (int y = 0; y < h; ++y) {
+    for (int x = 0; x < w; ++x) {
+      float* p = img.pixel(x, y);
+      p[0] = static_cast<float>(x) / static_cast<float>(w);
+      p[1] = static_cast<float>(y) / static_cast<float>(h);
+      p[2] = 0.5f;
+      p[3] = 1.0f;
+    }
+  }
+  return img;
+}
+
+Volume small_volume(float value = 0.25f, volren::Dims dims = {4, 3, 2}) {
+  return Volume::from_vector(dims, std::vector<float>(dims.count(), value));
+}
+
+struct Writer {
+  const char* name;
+  const char* file;  // the target; a PNG sequence's first frame
+  bool available;
+  std::function<void(const fs::path&)> write;
+};
+
+std::vector<Writer> writers() {
+  const Image image = gradient_image(16, 12);
+  const Volume volume = small_volume();
+  return {
+      {"npy", "out.npy", true, [=](const fs::path& p) { volren::write_npy(p, image); }},
+      {"png", "out.png", true, [=](const fs::path& p) { volren::write_png(p, image); }},
+      {"display_png", "out.png", true,
+       [=](const fs::path& p) { volren::write_display_png(p, image); }},
+      {"raw", "out.raw", true, [=](const fs::path& p) { volren::write_raw(p, volume); }},
+      {"text", "out.json", true, [](const fs::path& p) { volren::write_text_file(p, "{}\n"); }},
+      {"hdf5_new_file", "out.h5", volren::have_hdf5(),
+       [=](const fs::path& p) {
+         volren::write_hdf5(p, std::vector<volren::Hdf5Dataset>{{"/v", volume, {}}});
+       }},
+      {"tiff", "out.tif", volren::have_tiff(),
+       [=](const fs::path& p) { volren::write_tiff_stack(p, volume); }},
+      {"nrrd", "out.nrrd", volren::have_nrrd(),
+       [=](const fs::path& p) { volren::write_nrrd(p, volume); }},
+      {"png_sequence", "out_0000.png", true,
+       [=](const fs::path& p) {
+         MovieWriter movie(p.parent_path() / "out_%04d.png", 16, 12, 24.0);
+         movie.add_frame(image);
+         movie.close();
+       }},
+      {"mp4", "out.mp4", MovieWriter::mp4_supported(),
+       [=](const fs::path& p) {
+         MovieWriter movie(p, 16, 12, 24.0);
+         movie.add_frame(image);
+         movie.close();
+       }},
+  };
+}
+
+// ---- permissions ------------------------------------------------------------------------------
+
+TEST(OutputPermissions, AReplacedFileKeepsItsModeAndANewOneGetsTheUmasks) {
+  const mode_t fresh = 0666 & ~current_umask();
+  for (const Writer& w : writers()) {
+    if (!w.available) continue;
+    ScratchDir dir;
+    const fs::path target = dir.write(w.file, kOld);
+    ASSERT_EQ(::chmod(target.c_str(), 0600), 0);
+    w.write(target);
+    EXPECT_NE(ScratchDir::read(target), kOld) << w.name << ": not replaced";
+    EXPECT_EQ(mode_of(target), 0600u) << w.name;
+    ASSERT_EQ(::chmod(target.c_str(), 0640), 0);
+    w.write(target);
+    EXPECT_EQ(mode_of(target), 0640u) << w.name;
+    fs::remove(target);
+    w.write(target);
+    EXPECT_EQ(mode_of(target), fresh) << w.name << ": a new file";
+    EXPECT_EQ(listing(dir.path()), std::vector<std::string>{w.file}) << w.name;
+  }
+}
+
+TEST(OutputPermissions, TheTemporaryIsNoMoreReadableThanTheTarget) {
+  ScratchDir dir;
+  const fs::path target = dir.write("secret.npy", kOld);
+  ASSERT_EQ(::chmod(target.c_str(), 0600), 0);
+  volren::io_detail::AtomicFile file(target);
+  EXPECT_EQ(mode_of(file.temporary()), 0600u);
+  if (MovieWriter::mp4_supported()) {
+    const fs::path movie = dir.write("secret.mp4", kOld);
+    ASSERT_EQ(::chmod(movie.c_str(), 0600), 0);
+    MovieWriter writer(movie, 16, 12, 24.0);
+    writer.add_frame(gradient_image(16, 12));
+    for (const std::string& name : listing(dir.path())) {
+      if (name.rfind("secret.mp4.tmp-", 0) == 0) {
+        EXPECT_EQ(mode_of(dir / name), 0600u) << name;
+      }
+    }
+  }
+}
+
+// ---- temporaries ------------------------------------------------------------------------------
+
+TEST(Temporaries, EveryWriterOfOneTargetHasItsOwn) {
+  ScratchDir dir;
+  const fs::path target = dir / "same.json";
+  volren::io_detail::AtomicFile a(target);
+  volren::io_detail::AtomicFile b(target);
+  EXPECT_NE(a.temporary(), b.temporary());
+  a.write("A", 1);
+  b.write("B", 1);
+  a.commit();
+  EXPECT_EQ(ScratchDir::read(target), "A");
+  b.commit();
+  EXPECT_EQ(ScratchDir::read(target), "B");
+  EXPECT_EQ(listing(dir.path()), std::vector<std::string>{"same.json"});
+}
+
+/// The pid of a process that has just exited (and been reaped).
+pid_t dead_pid() {
+  const pid_t pid = fork();
+  if (pid == 0) _exit(0);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  return pid;
+}
+
+TEST(Temporaries, StaleOnesOfDeadProcessesAreRemovedAndNothingElse) {
+  if (!volren::have_hdf5()) GTEST_SKIP() << "no HDF5 in this build";
+  ScratchDir dir;
+  const std::string dead = std::to_string(dead_pid());
+  const std::string self = std::to_string(::getpid());
+  ASSERT_EQ(::kill(static_cast<pid_t>(std::stoi(dead)), 0), -1) << "pid " << dead << " reused";
+  const std::vector<std::string> stale = {
+      "out.npy.tmp-" + dead + ".3",                                 // this version's name
+      "out.npy.tmp-" + dead,                                        // earlier versions'
+      ".tmp-" + dead + ".4-big.h5",    ".tmp-" + dead + "-big.h5",  // names keeping the extension
+      "f_0003.png.tmp-" + dead + ".1", "f_0120.png.tmp-" + dead,    // frames of a sequence
+  };
+  const std::vector<std::string> kept = {
+      "out.npy.tmp-1.2",                 // pid 1 exists
+      "out.npy.tmp-" + self + ".777",    // this process's
+      "out.npy.tmp-" + dead + ".x",      // not the naming scheme
+      "out.npy.tmp-" + dead + ".3.bak",  //
+      "out.npy.tmp-0.1",                 // no pid
+      "other.npy.tmp-" + dead + ".1",    // another target's
+      ".tmp-" + dead + "-5-big.h5",      // a temporary of "5-big.h5"
+      ".tmp-" + dead + ".4-other.h5",    //
+      "f_3.png.tmp-" + dead + ".1",      // not a name of the pattern f_%04d.png
+      "g_0003.png.tmp-" + dead + ".1",   //
+  };
+  for (const std::string& name : stale) dir.write(name, kOld);
+  for (const std::string& name : kept) dir.write(name, kOld);
+  fs::create_directory(dir / ("out.npy.tmp-" + dead + ".9"));  // not a regular file
+  fs::create_symlink(dir / "out.npy.tmp-1.2", dir / ("out.npy.tmp-" + dead + ".8"));
+
+  volren::write_npy(dir / "out.npy", gradient_image(4, 4));
+  // Through TemporaryOutput, the temporaries of the libraries that write by name.
+  volren::write_hdf5(dir / "big.h5", std::vector<volren::Hdf5Dataset>{{"/v", small_volume(), {}}});
+  {
+    MovieWriter sequence(dir / "f_%04d.png", 4, 4, 24.0);  // opening it removes its frames'
+  }
+
+  std::vector<std::string> expected = kept;
+  for (const std::string& name : {std::string("out.npy"), std::string("big.h5"),
+                                  "out.npy.tmp-" + dead + ".9", "out.npy.tmp-" + dead + ".8"}) {
+    expected.push_back(name);
+  }
+  std::sort(expected.begin(), expected.end());
+  EXPECT_EQ(listing(dir.path()), expected);
+}
+
+// ---- targets checked before rendering ---------------------------------------------------------
+
+/// A still scene whose render fails (a NaN voxel, not allowed): a render_file that reaches the
+/// renderer throws invalid_argument, one that checks the target first throws io.
+Scene unrenderable_scene(const std::string& animation = "") {
+  Scene s = volren::parse_scene(
+      R"({"image": {"width": 8, "height": 6}, "volumes": {"v": {"constant": 1.0}},
+          "passes": [{"emission": "v", "absorption": "v"}])" +
+          animation + "}",
+      {});
+  s.passes[0].emission = Volume::from_vector(
+      {2, 2, 2}, std::vector<float>{0, 1, 2, std::numeric_limits<float>::quiet_NaN(), 4, 5, 6, 7});
+  return s;
+}
+
+volren::Renderer cpu() { return volren::Renderer({.backend = volren::Backend::cpu, .threads = 1}); }
+
+TEST(OutputTargets, ADirectoryAsTargetOrParentFailsBeforeRendering) {
+  ScratchDir dir;
+  volren::Renderer r = cpu();
+  fs::create_directory(dir / "x.png");
+  dir.write("file", kOld);
+  for (const fs::path& target : {dir / "x.png", dir / "file" / "y.png", dir / "none" / "z.npy"}) {
+    try {
+      (void)volren::render_file(r, unrenderable_scene(), target);
+      ADD_FAILURE() << "rendered into " << target;
+    } catch (const Error& e) {
+      EXPECT_EQ(e.category(), ErrorCategory::io) << e.what();
+      EXPECT_EQ(e.argument(), target.string());
+    }
+  }
+}
+
+TEST(OutputTargets, AnUnwritableDirectoryFailsBeforeRendering) {
+  ScratchDir dir;
+  fs::create_directory(dir / "ro");
+  ASSERT_EQ(::chmod((dir / "ro").c_str(), 0555), 0);
+  const Scene still = unrenderable_scene();
+  const Scene movie = volren::parse_scene(
+      R"({"image": {"width": 8, "height": 6}, "volumes": {"v": {"constant": 1.0}},
+          "passes": [{"emission": "v", "absorption": "v"}],
+          "animation": {"frames": 4}, "output": {"normalize": "sequence"}})",
+      {});
+  std::vector<std::pair<const Scene*, fs::path>> cases = {{&still, dir / "ro" / "a.png"},
+                                                          {&still, dir / "ro" / "a.npy"},
+                                                          {&movie, dir / "ro" / "f_%04d.png"}};
+  if (MovieWriter::mp4_supported()) cases.push_back({&movie, dir / "ro" / "m.mp4"});
+  for (const auto& [scene, target] : cases) {
+    const pid_t pid = fork();
+    if (pid == 0) {
+      // Root may write anywhere: the child gives up its privileges first.
+      if (::geteuid() == 0 && (::setgid(65534) != 0 || ::setuid(65534) != 0)) _exit(77);
+      int code = 0;
+      try {
+        volren::Renderer r = cpu();
+        volren::RenderFileOptions o;
+        o.sequence.progress = [](const volren::SequenceProgress&) { _exit(3); };  // rendered
+        (void)volren::render_file(r, *scene, target, o);
+        code = 2;
+      } catch (const Error& e) {
+        code = e.category() == ErrorCategory::io && e.argument() == target.string() &&
+                       contains(e.what(), "cannot write in directory")
+                   ? 0
+                   : 1;
+      }
+      _exit(code);
+    }
+    int status = 0;
+    waitpid(pid, &status, 0);
+    ASSERT_TRUE(WIFEXITED(status)) << target;
+    if (WEXITSTATUS(status) == 77) GTEST_SKIP() << "cannot drop root privileges";
+    EXPECT_EQ(WEXITSTATUS(status), 0)
+        << target << ": 1 another error, 2 no error, 3 a frame was rendered";
+  }
+  ::chmod((dir / "ro").c_str(), 0755);
+  EXPECT_TRUE(listing(dir / "ro").empty());
+}
+
+}  // namespace
