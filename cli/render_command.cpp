@@ -81,6 +81,14 @@ auto with_flag_names(F&& call) {
   }
 }
 
+/// "removed 10 frames of an earlier sequence (f_0030.png to f_0039.png)".
+std::string removed_text(const volren::RenderFileReport& r) {
+  const std::size_t n = r.removed.size();
+  return "removed " + std::to_string(n) + (n == 1 ? " frame" : " frames") +
+         " of an earlier sequence (" + r.removed.front().filename().string() +
+         (n > 1 ? " to " + r.removed.back().filename().string() : "") + ")";
+}
+
 /// What an interrupted movie kept: "K of N frames written to OUT (f_0000.png to f_0011.png)".
 std::string kept_text(const volren::RenderFileReport& r, const fs::path& out) {
   const volren::SequenceReport& s = r.sequence;
@@ -99,6 +107,7 @@ std::string kept_text(const volren::RenderFileReport& r, const fs::path& out) {
                         " frames rendered before the interrupt"
                   : "; the sequence range was not complete, so no frame was finished";
   }
+  if (!r.removed.empty()) text += "; " + removed_text(r);
   return text;
 }
 
@@ -247,6 +256,7 @@ int RenderCommand::run() const {
     // As shells report a signal: 130 INT, 143 TERM, 129 HUP.
     return 128 + SignalHandlers::received();
   }
+  if (!report.removed.empty()) note(removed_text(report));
   if (args.verbose) print_verbose(renderer, scene, report);
   return 0;
 }

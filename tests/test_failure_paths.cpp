@@ -226,9 +226,12 @@ INSTANTIATE_TEST_SUITE_P(AllWriters, WriterFailure,
 // PNG sequences are written on worker threads: a frame that fails (here frame
 // 5, the only one over the file size limit) is reported by name, from a later
 // add_frame() or from close(), and frames_written() counts the frames before it.
+// A sequence that fails commits none of its frames: the files of an earlier
+// sequence stay as they were.
 TEST(WriterFailure, PngSequenceReportsTheFirstFailedFrame) {
   ScratchDir dir;
   const fs::path pattern = dir / "f_%04d.png";
+  dir.write("f_0000.png", kGood);  // the first frame of an earlier sequence
   const ChildResult r = run_limited([&] {
     volren::MovieWriter movie(pattern, 128, 128, 24.0);
     try {
@@ -248,13 +251,11 @@ TEST(WriterFailure, PngSequenceReportsTheFirstFailedFrame) {
   EXPECT_TRUE(r.threw_io);
   EXPECT_EQ(r.argument, volren::MovieWriter::sequence_path(pattern, 5).string()) << r.message;
   EXPECT_TRUE(contains(r.message, "[written 5]")) << r.message;
-  for (int k = 0; k < 5; ++k) {
-    EXPECT_TRUE(fs::exists(volren::MovieWriter::sequence_path(pattern, k))) << k;
+  EXPECT_EQ(ScratchDir::read(volren::MovieWriter::sequence_path(pattern, 0)), kGood);
+  for (int k = 1; k < 12; ++k) {
+    EXPECT_FALSE(fs::exists(volren::MovieWriter::sequence_path(pattern, k))) << k;
   }
-  EXPECT_FALSE(fs::exists(volren::MovieWriter::sequence_path(pattern, 5)));
-  for (const std::string& name : listing(dir.path())) {
-    EXPECT_EQ(name.find("tmp"), std::string::npos) << "left a temporary: " << name;
-  }
+  EXPECT_EQ(listing(dir.path()), std::vector<std::string>{"f_0000.png"}) << "left a temporary";
 }
 
 TEST(WriterErrors, MissingDirectoryAndDirectoryTargetNameTheFile) {
@@ -431,21 +432,39 @@ bool second_frame_written(const ScratchDir& dir) {
          complete_png(ScratchDir::read(dir / "f_0001.png"));
 }
 
+/// Frames `first` .. `last - 1` of an earlier sequence f_NNNN.png holding kGood.
+void earlier_frames(const ScratchDir& dir, int first, int last) {
+  for (int k = first; k < last; ++k) {
+    char name[32];
+    std::snprintf(name, sizeof name, "f_%04d.png", k);
+    dir.write(name, kGood);
+  }
+}
+
+// The interrupted sequence replaces an earlier one of 2000 frames: the frames it did not reach
+// are removed (they would mix with the new ones), and the message says so.
 TEST(CliInterrupt, PngSequenceStopsAfterACompleteFrameWithStatus130) {
   ScratchDir dir;
   const fs::path scene = dir.write("movie.json", slow_movie_scene());
   const fs::path pattern = dir / "f_%04d.png";
+  earlier_frames(dir, 0, 2000);
   const Interrupted r =
       interrupt_cli(dir, scene, pattern, [&] { return second_frame_written(dir); });
   EXPECT_EQ(r.term_signal, 0) << "killed by signal " << r.term_signal << "; " << r.err;
   EXPECT_EQ(r.exit_code, 130) << r.err;  // 128 + SIGINT, as shells report it
-  // Every frame on disk is whole, the frames are 0..n-1 without gaps, the run stopped early,
-  // and no temporary file is left; the message counts exactly the frames on disk.
+  // Every frame on disk is whole and new, the frames are 0..n-1 without gaps, the run stopped
+  // early, and no temporary file is left; the message counts exactly the frames on disk.
   const std::size_t frames = whole_frames(dir);
   EXPECT_GE(frames, 2u);
   EXPECT_LT(frames, 2000u);
   const std::string expected = kept_message(pattern, frames);
   EXPECT_TRUE(contains(r.err, expected)) << "expected \"" << expected << "\" in: " << r.err;
+  char first_removed[32];
+  std::snprintf(first_removed, sizeof first_removed, "f_%04zu.png", frames);
+  const std::string removed = "; removed " + std::to_string(2000 - frames) +
+                              " frames of an earlier sequence (" + first_removed +
+                              " to f_1999.png)";
+  EXPECT_TRUE(contains(r.err, removed)) << "expected \"" << removed << "\" in: " << r.err;
 }
 
 // SIGHUP (the terminal or the ssh session went away) stops the render like SIGTERM.

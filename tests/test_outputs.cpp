@@ -14,6 +14,7 @@
 #include <filesystem>
 #include <functional>
 #include <limits>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -61,6 +62,8 @@ mode_t current_umask() {
   ::umask(m);
   return m;
 }
+
+bool is_png(const fs::path& p) { return ScratchDir::read(p).rfind("\x89PNG\r\n\x1a\n", 0) == 0; }
 
 Image gradient_image(int w, int h) {
   Image img(w, h);
@@ -308,6 +311,166 @@ TEST(OutputTargets, AnUnwritableDirectoryFailsBeforeRendering) {
   }
   ::chmod((dir / "ro").c_str(), 0755);
   EXPECT_TRUE(listing(dir / "ro").empty());
+}
+
+// ---- PNG sequences ----------------------------------------------------------------------------
+
+/// An animated constant cube of `frames` frames, normalized per image.
+Scene movie_scene(int frames, const std::string& output = R"({"normalize": "image"})") {
+  return volren::parse_scene(
+      R"({"image": {"width": 12, "height": 8}, "volumes": {"v": {"constant": 1.0}},
+          "passes": [{"emission": "v", "absorption": "v"}],
+          "animation": {"frames": )" +
+          std::to_string(frames) + R"(, "rotate_per_frame": [0, 10, 0]}, "output": )" + output +
+          "}",
+      {});
+}
+
+/// Writes frames `first` .. `last - 1` of an "earlier sequence" f_NNNN.png holding kOld.
+void earlier_sequence(const ScratchDir& dir, int first, int last) {
+  for (int k = first; k < last; ++k) {
+    dir.write(MovieWriter::sequence_path(dir / "f_%04d.png", k).filename().string(), kOld);
+  }
+}
+
+/// Which of frames [0, n) of f_%04d.png are new PNGs ('n'), old files ('o') or missing ('-').
+std::string frames_state(const ScratchDir& dir, int n) {
+  std::string s;
+  for (int k = 0; k < n; ++k) {
+    const fs::path p = MovieWriter::sequence_path(dir / "f_%04d.png", k);
+    s += !fs::exists(p) ? '-' : ScratchDir::read(p) == kOld ? 'o' : is_png(p) ? 'n' : '?';
+  }
+  return s;
+}
+
+TEST(PngSequence, FramesAppearWhenTheSequenceIsClosed) {
+  ScratchDir dir;
+  earlier_sequence(dir, 0, 3);
+  {
+    MovieWriter movie(dir / "f_%04d.png", 12, 8, 24.0);
+    for (int k = 0; k < 3; ++k) movie.add_frame(gradient_image(12, 8));
+    EXPECT_EQ(movie.frames_written(), 3);  // waits until the workers have written them
+    EXPECT_EQ(frames_state(dir, 3), "ooo");
+    movie.close();
+    EXPECT_EQ(frames_state(dir, 3), "nnn");
+  }
+  // A writer destroyed without close() (a render that failed) commits nothing.
+  earlier_sequence(dir, 0, 3);
+  {
+    MovieWriter movie(dir / "f_%04d.png", 12, 8, 24.0);
+    for (int k = 0; k < 2; ++k) movie.add_frame(gradient_image(12, 8));
+    EXPECT_EQ(movie.frames_written(), 2);
+  }
+  EXPECT_EQ(frames_state(dir, 3), "ooo");
+  EXPECT_EQ(listing(dir.path()).size(), 3u) << "a temporary was left";
+}
+
+TEST(PngSequence, ACancelledSequenceCommitsItsFramesAndRemovesTheEarlierOnesAfterThem) {
+  for (const char* output : {R"({"normalize": "image"})", R"({"normalize": "sequence"})"}) {
+    ScratchDir dir;
+    earlier_sequence(dir, 0, 10);
+    volren::Renderer r = cpu();
+    volren::RenderFileOptions o;
+    int done = 0;
+    o.sequence.progress = [&](const volren::SequenceProgress& p) {
+      done = p.done;
+      EXPECT_EQ(frames_state(dir, 10), "oooooooooo") << "a frame appeared before the end";
+    };
+    o.sequence.cancelled = [&] { return done >= 2; };
+    const volren::RenderFileReport rep =
+        volren::render_file(r, movie_scene(6, output), dir / "f_%04d.png", o);
+    EXPECT_TRUE(rep.sequence.cancelled) << output;
+    EXPECT_EQ(rep.sequence.delivered, 2) << output;
+    // Frames 0 and 1 are the new render's; the earlier sequence's 2..9 would have mixed with
+    // them (2..5 are frames this render did not reach, 6..9 lie past its last frame).
+    EXPECT_EQ(frames_state(dir, 10), "nn--------") << output;
+    ASSERT_EQ(rep.removed.size(), 8u) << output;
+    EXPECT_EQ(rep.removed.front(), dir / "f_0002.png");
+    EXPECT_EQ(rep.removed.back(), dir / "f_0009.png");
+    EXPECT_EQ(listing(dir.path()).size(), 2u) << output << ": a temporary was left";
+  }
+}
+
+TEST(PngSequence, ASubrangeReplacesOnlyTheFramesItRenders) {
+  ScratchDir dir;
+  earlier_sequence(dir, 0, 10);
+  volren::Renderer r = cpu();
+  volren::RenderFileOptions o;
+  o.sequence.first = 1;
+  o.sequence.last = 3;
+  auto rep = volren::render_file(r, movie_scene(6), dir / "f_%04d.png", o);
+  EXPECT_EQ(frames_state(dir, 10), "onnooooooo");
+  EXPECT_TRUE(rep.removed.empty());
+  // To the scene's last frame: frames after it are an earlier, longer sequence's.
+  o.sequence.first = 4;
+  o.sequence.last = 6;
+  rep = volren::render_file(r, movie_scene(6), dir / "f_%04d.png", o);
+  EXPECT_EQ(frames_state(dir, 10), "onnonn----");
+  EXPECT_EQ(rep.removed.size(), 4u);
+  // Cancelled before its first frame: nothing is committed and nothing removed.
+  earlier_sequence(dir, 0, 10);
+  o.sequence.first = 0;
+  o.sequence.last = -1;
+  o.sequence.cancelled = [] { return true; };
+  rep = volren::render_file(r, movie_scene(6), dir / "f_%04d.png", o);
+  EXPECT_EQ(rep.sequence.delivered, 0);
+  EXPECT_EQ(frames_state(dir, 10), "oooooooooo");
+}
+
+TEST(PngSequence, ASequenceThatFailsCommitsNothing) {
+  ScratchDir dir;
+  earlier_sequence(dir, 0, 6);
+  volren::Renderer r = cpu();
+  volren::RenderFileOptions o;
+  o.sequence.progress = [](const volren::SequenceProgress& p) {
+    if (p.done == 3) throw std::runtime_error("stop");
+  };
+  EXPECT_THROW((void)volren::render_file(r, movie_scene(6), dir / "f_%04d.png", o),
+               std::runtime_error);
+  EXPECT_EQ(frames_state(dir, 6), "oooooo");
+  EXPECT_EQ(listing(dir.path()).size(), 6u) << "a temporary was left";
+}
+
+// ---- a movie's companion PNGs -----------------------------------------------------------------
+
+TEST(Mp4Companions, TheyAreCommittedWithTheMovie) {
+  if (!MovieWriter::mp4_supported()) GTEST_SKIP() << "no MP4 support in this build";
+  const std::string output = R"({"normalize": "image", "png_frames": [1, 4]})";
+  volren::Renderer r = cpu();
+  {
+    // Cancelled after 3 frames: the movie and frame 1's PNG are the new render's; frame 4's
+    // PNG of the earlier render stays (this one never rendered frame 4).
+    ScratchDir dir;
+    for (const char* name : {"m.mp4", "m_0001.png", "m_0004.png"}) dir.write(name, kOld);
+    volren::RenderFileOptions o;
+    int done = 0;
+    o.sequence.progress = [&](const volren::SequenceProgress& p) {
+      done = p.done;
+      EXPECT_EQ(ScratchDir::read(dir / "m_0001.png"), kOld) << "appeared before the movie";
+    };
+    o.sequence.cancelled = [&] { return done >= 3; };
+    const auto rep = volren::render_file(r, movie_scene(6, output), dir / "m.mp4", o);
+    EXPECT_EQ(rep.sequence.delivered, 3);
+    EXPECT_NE(ScratchDir::read(dir / "m.mp4"), kOld);
+    EXPECT_TRUE(is_png(dir / "m_0001.png"));
+    EXPECT_EQ(ScratchDir::read(dir / "m_0004.png"), kOld);
+    EXPECT_EQ(listing(dir.path()), (std::vector<std::string>{"m.mp4", "m_0001.png", "m_0004.png"}));
+  }
+  {
+    // A render that fails commits neither the movie nor its PNGs.
+    ScratchDir dir;
+    for (const char* name : {"m.mp4", "m_0001.png", "m_0004.png"}) dir.write(name, kOld);
+    volren::RenderFileOptions o;
+    o.sequence.progress = [](const volren::SequenceProgress& p) {
+      if (p.done == 3) throw std::runtime_error("stop");
+    };
+    EXPECT_THROW((void)volren::render_file(r, movie_scene(6, output), dir / "m.mp4", o),
+                 std::runtime_error);
+    for (const char* name : {"m.mp4", "m_0001.png", "m_0004.png"}) {
+      EXPECT_EQ(ScratchDir::read(dir / name), kOld) << name;
+    }
+    EXPECT_EQ(listing(dir.path()).size(), 3u) << "a temporary was left";
+  }
 }
 
 }  // namespace

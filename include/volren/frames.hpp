@@ -59,8 +59,11 @@ class ImageSink : public FrameSink {
 
 /// A movie file: MP4 or a numbered PNG sequence (MovieWriter), plus the scene's
 /// output.png_frames as PNGs of their own next to an MP4 (OUT_0120.png). The file is opened
-/// when the sink is made, so a bad path fails before anything is rendered; an MP4 appears at
-/// its path only when close() succeeds, and close() before the first frame writes none.
+/// when the sink is made, so a bad path fails before anything is rendered. Nothing appears at
+/// the movie's names before close() succeeds: then the movie, the frames of a sequence and the
+/// png_frames of the frames added are renamed into place together; a sink destroyed without
+/// close() (a sequence that failed) leaves the files already there untouched, and close()
+/// before the first frame of an MP4 writes none.
 class MovieSink : public FrameSink {
  public:
   /// A movie of `scene`'s frames from `first_frame` on (numbering of a PNG sequence), at the
@@ -169,12 +172,17 @@ struct RenderFileReport {
   int encoded_width = 0, encoded_height = 0;
   double fps = 0.0;
   std::vector<std::filesystem::path> written;  ///< files written, the output first
+  /// PNG sequences: frames of an earlier sequence at the pattern that were removed, because
+  /// this render wrote (or would have written, had it not been cancelled) those numbers, or
+  /// because they come after its end and it rendered to the scene's last frame.
+  std::vector<std::filesystem::path> removed;
 };
 
 /// Renders `scene` into `path`: an image (.npy, .png) of one frame, or a movie (.mp4, a PNG
 /// pattern) of an animated scene's frames. The target is checked first (its directory exists
 /// and is writable; it is not a directory), before anything is rendered. A cancelled movie
-/// keeps the frames delivered so far (report.sequence.cancelled).
+/// keeps the frames delivered so far (report.sequence.cancelled); a PNG sequence that commits
+/// frames removes the frames of an earlier sequence that would mix with them (report.removed).
 RenderFileReport render_file(Renderer& renderer, const Scene& scene,
                              const std::filesystem::path& path,
                              const RenderFileOptions& options = {});

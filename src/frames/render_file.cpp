@@ -53,8 +53,9 @@ void MovieSink::add(int frame, const Image& finished) {
   writer_->add_frame(finished);
   ++added_;
   if (mp4_ && std::find(png_frames_.begin(), png_frames_.end(), frame) != png_frames_.end()) {
+    // Committed with the movie, so an abandoned render leaves the older stills in place.
     side_pngs_.push_back(side_png_path(path_, frame));
-    write_display_png(side_pngs_.back(), finished);
+    writer_->add_companion_png(side_pngs_.back(), finished);
   }
 }
 
@@ -64,6 +65,29 @@ void MovieSink::close() {
   if (mp4_ && added_ == 0) return;
   writer_->close();
 }
+
+namespace {
+
+/// After a PNG sequence committed frames [first, first + delivered): the files of the pattern
+/// that an earlier sequence left where this one would have written (up to `last`), or after
+/// this one's end when it renders to the scene's last frame, so the directory holds no frame
+/// of another render after the new ones. Frames before `first` are not this render's.
+std::vector<fs::path> remove_older_frames(const fs::path& pattern, int first, int delivered,
+                                          int last, int total) {
+  std::vector<fs::path> removed;
+  const int end = first + delivered;
+  for (int n : MovieWriter::sequence_numbers(pattern)) {
+    if (n < end || (n >= last && last < total)) continue;
+    const fs::path file = MovieWriter::sequence_path(pattern, n);
+    std::error_code ec;
+    if (fs::is_regular_file(fs::symlink_status(file, ec)) && fs::remove(file, ec)) {
+      removed.push_back(file);
+    }
+  }
+  return removed;
+}
+
+}  // namespace
 
 OutputKind output_kind(const fs::path& out) {
   if (MovieWriter::is_sequence_pattern(out)) {
@@ -127,6 +151,10 @@ RenderFileReport render_file(Renderer& renderer, const Scene& scene, const fs::p
       seq.note("no H.264 encoder in this libavcodec; writing MPEG-4 Part 2");
     }
     report.sequence = render_sequence(renderer, scene, sink, seq);
+    const SequenceReport& r = report.sequence;
+    if (report.kind == OutputKind::png_sequence && r.delivered > 0) {
+      report.removed = remove_older_frames(out, r.first, r.delivered, r.last, report.total_frames);
+    }
     report.written.push_back(out);
     report.written.insert(report.written.end(), sink.side_pngs().begin(), sink.side_pngs().end());
   } else {

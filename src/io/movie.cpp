@@ -1,8 +1,10 @@
 // Movies: MP4 through libavformat/libavcodec (H.264, yuv420p) and numbered PNG sequences.
 //
-// The MP4 goes to `<name>.tmp-<pid>` and is renamed over the target only after the trailer is
-// written, like the other writers (src/io/atomic_file.hpp); the MP4 muxer seeks back to patch
-// sizes, so the file is opened by libavformat itself rather than through AtomicFile.
+// The MP4 goes to a temporary of its own (io_detail::create_temporary) and is renamed over the
+// target only after the trailer is written, like the other writers (src/io/atomic_file.hpp);
+// the MP4 muxer seeks back to patch sizes, so the file is opened by libavformat itself rather
+// than through AtomicFile. The frames of a PNG sequence, and the stills that belong to a movie
+// (add_companion_png), wait in temporaries too and are renamed into place by close().
 //
 // Encoder choice: libx264 by name, then whatever libavcodec registers for H.264 (hardware
 // encoders fail to open without their device and are skipped), and MPEG-4 Part 2 only when no
@@ -25,6 +27,7 @@
 #include <deque>
 #include <exception>
 #include <mutex>
+#include <optional>
 #include <string>
 #include <system_error>
 #include <thread>
@@ -98,6 +101,37 @@ bool parse_pattern(const std::string& name, Pattern& out) {
   return true;
 }
 
+/// `number` as the pattern's conversion writes it (padded to its width).
+std::string format_number(const Pattern& p, int number) {
+  std::string digits = std::to_string(number);
+  if (static_cast<int>(digits.size()) < p.width) {
+    digits.insert(0, static_cast<std::size_t>(p.width) - digits.size(), p.zero_pad ? '0' : ' ');
+  }
+  return digits;
+}
+
+/// The frame number of file name `name` in the sequence of pattern file name `pattern` (parsed
+/// as `p`): only names exactly as sequence_path() writes them.
+std::optional<int> number_in(const std::string& pattern, const Pattern& p,
+                             const std::string& name) {
+  const std::string head = pattern.substr(0, p.begin);
+  const std::string tail = pattern.substr(p.end);
+  if (name.size() <= head.size() + tail.size() || name.compare(0, head.size(), head) != 0 ||
+      name.compare(name.size() - tail.size(), tail.size(), tail) != 0) {
+    return std::nullopt;
+  }
+  const std::string middle = name.substr(head.size(), name.size() - head.size() - tail.size());
+  const std::size_t first_digit = middle.find_first_not_of(p.zero_pad ? '0' : ' ');
+  const std::string digits =
+      first_digit == std::string::npos ? std::string("0") : middle.substr(first_digit);
+  if (digits.size() > 9 || digits.find_first_not_of("0123456789") != std::string::npos) {
+    return std::nullopt;
+  }
+  const int number = std::stoi(digits);
+  if (format_number(p, number) != middle) return std::nullopt;
+  return number;
+}
+
 inline std::uint8_t to_byte(float v) {
   const float c = std::isnan(v) ? 0.0f : std::clamp(v, 0.0f, 1.0f);
   return static_cast<std::uint8_t>(std::lround(c * 255.0f));
@@ -149,9 +183,12 @@ std::string av_message(int code) {
 /// Encodes and writes the PNGs of a frame sequence on worker threads, so
 /// that a movie of many frames is not held up by zlib (an 800x500 frame takes
 /// tens of milliseconds to compress). At most 2 * threads frames wait, so the
-/// memory it holds stays bounded. Each file is written atomically by
-/// io_detail::write_rgb_png. The first failure is kept and rethrown by the
-/// next push() or wait(); the frames before the failing one are complete.
+/// memory it holds stays bounded. Each frame goes to a temporary of its own
+/// (io_detail::AtomicFile) that commit() renames into place with the others
+/// when the sequence is closed, so the files of an earlier sequence are
+/// replaced all at once or not at all. The first failure is kept and rethrown
+/// by the next push(), wait() or commit(); the frames before the failing one
+/// are complete.
 class PngQueue {
  public:
   explicit PngQueue(unsigned threads) {
@@ -164,6 +201,7 @@ class PngQueue {
     }
     work_ready_.notify_all();
     for (std::thread& t : workers_) t.join();  // the queued frames are written first
+    // staged_ goes after this: uncommitted frames remove their temporaries.
   }
   PngQueue(const PngQueue&) = delete;
   PngQueue& operator=(const PngQueue&) = delete;
@@ -190,8 +228,19 @@ class PngQueue {
     if (error_) std::rethrow_exception(error_);
   }
 
+  /// Waits like wait(), then renames every frame into place in frame order. A failed rename
+  /// throws; the frames after it are not committed.
+  void commit() {
+    wait();
+    std::lock_guard<std::mutex> lock(mutex_);
+    for (std::unique_ptr<io_detail::AtomicFile>& file : staged_) {
+      if (file) file->commit();
+    }
+    staged_.clear();
+  }
+
   /// Waits like wait() and returns how many frames from the first one are
-  /// on disk: `pushed`, or the index of the first failed frame.
+  /// complete: `pushed`, or the index of the first failed frame.
   int written(int pushed) {
     std::unique_lock<std::mutex> lock(mutex_);
     idle_.wait(lock, [this] { return pending_ == 0; });
@@ -218,18 +267,27 @@ class PngQueue {
       lock.unlock();
       space_.notify_one();
       std::exception_ptr failure;
+      std::unique_ptr<io_detail::AtomicFile> file;
       if (!skip) {
         try {
-          io_detail::write_rgb_png(job.path, job.width, job.height, 8, job.rgb.data(),
+          // The sequence removed stale temporaries of all its frames once, when it was opened.
+          file = std::make_unique<io_detail::AtomicFile>(job.path, false);
+          io_detail::write_rgb_png(*file, job.width, job.height, 8, job.rgb.data(),
                                    io_detail::PngEffort::fast);
         } catch (...) {
           failure = std::current_exception();
+          file.reset();
         }
       }
       lock.lock();
       if (failure && (!error_ || job.index < failed_index_)) {
         error_ = failure;
         failed_index_ = job.index;
+      }
+      if (file) {
+        const auto at = static_cast<std::size_t>(job.index);
+        if (staged_.size() <= at) staged_.resize(at + 1);
+        staged_[at] = std::move(file);
       }
       --pending_;
       const bool idle = pending_ == 0;
@@ -244,6 +302,9 @@ class PngQueue {
   std::condition_variable space_;       ///< the queue has room, or a failure
   std::condition_variable idle_;        ///< pending_ reached 0
   std::deque<Job> queue_;
+  /// Frames written and waiting for commit(), by index. Destroyed after the workers (declared
+  /// before them) and removing their temporaries unless committed.
+  std::vector<std::unique_ptr<io_detail::AtomicFile>> staged_;
   int pending_ = 0;  ///< queued or being written
   std::exception_ptr error_;
   int failed_index_ = 0;
@@ -279,6 +340,15 @@ struct MovieWriter::Impl {
   std::string encoder_name;
   std::vector<std::uint8_t> rgb;
   std::unique_ptr<PngQueue> pngs;  ///< PNG sequences: the frames being written
+  /// add_companion_png's files, written and waiting for close(); their temporaries are removed
+  /// unless committed.
+  std::vector<std::unique_ptr<io_detail::AtomicFile>> companions;
+
+  /// Renames the companion PNGs into place, after the movie itself.
+  void commit_companions() {
+    for (std::unique_ptr<io_detail::AtomicFile>& file : companions) file->commit();
+    companions.clear();
+  }
 
 #if defined(VOLREN_HAVE_LIBAV)
   fs::path temporary;
@@ -529,6 +599,13 @@ MovieWriter::MovieWriter(const fs::path& path, int width, int height, const Movi
     m.encoder_name = "png";
     m.padded_w = width;
     m.padded_h = height;
+    // Frames of this pattern that a killed process left as temporaries, once for all frames.
+    const std::string name = path.filename().string();
+    Pattern p;
+    parse_pattern(name, p);
+    io_detail::remove_stale_temporaries(path.parent_path(), [&](const std::string& other) {
+      return number_in(name, p, other).has_value();
+    });
     m.pngs = std::make_unique<PngQueue>(png_threads());
     return;
   }
@@ -581,9 +658,21 @@ void MovieWriter::close() {
     m.close_mp4();
   } else {
     m.closed = true;  // whether or not the queued frames are written
-    m.pngs->wait();
+    m.pngs->commit();
   }
   m.closed = true;
+  m.commit_companions();
+}
+
+void MovieWriter::add_companion_png(const fs::path& path, const Image& image) {
+  Impl& m = *impl_;
+  if (m.closed) fail_io(path, "add_companion_png after close (or after a failed write)");
+  validate_image(image);
+  std::vector<std::uint8_t> pixels;
+  to_rgb24(image, image.width, image.height, pixels);
+  auto file = std::make_unique<io_detail::AtomicFile>(path);
+  io_detail::write_rgb_png(*file, image.width, image.height, 8, pixels.data());
+  m.companions.push_back(std::move(file));
 }
 
 int MovieWriter::frames_written() const {
@@ -606,11 +695,27 @@ fs::path MovieWriter::sequence_path(const fs::path& pattern, int number) {
     fail_argument("pattern", "needs one integer conversion such as %04d, got " + name);
   }
   if (number < 0) fail_argument("number", "must be >= 0, got " + std::to_string(number));
-  std::string digits = std::to_string(number);
-  if (static_cast<int>(digits.size()) < p.width) {
-    digits.insert(0, static_cast<std::size_t>(p.width) - digits.size(), p.zero_pad ? '0' : ' ');
+  return pattern.parent_path() /
+         (name.substr(0, p.begin) + format_number(p, number) + name.substr(p.end));
+}
+
+std::vector<int> MovieWriter::sequence_numbers(const fs::path& pattern) {
+  const std::string name = pattern.filename().string();
+  Pattern p;
+  if (!parse_pattern(name, p)) {
+    fail_argument("pattern", "needs one integer conversion such as %04d, got " + name);
   }
-  return pattern.parent_path() / (name.substr(0, p.begin) + digits + name.substr(p.end));
+  std::vector<int> numbers;
+  std::error_code ec;
+  const fs::path dir = pattern.parent_path().empty() ? fs::path(".") : pattern.parent_path();
+  for (fs::directory_iterator it(dir, ec); !ec && it != fs::directory_iterator();
+       it.increment(ec)) {
+    if (const std::optional<int> n = number_in(name, p, it->path().filename().string())) {
+      numbers.push_back(*n);
+    }
+  }
+  std::sort(numbers.begin(), numbers.end());
+  return numbers;
 }
 
 bool MovieWriter::mp4_supported() {

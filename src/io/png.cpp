@@ -94,6 +94,14 @@ namespace io_detail {
 
 void write_rgb_png(const std::filesystem::path& path, int width, int height, int bit_depth,
                    const unsigned char* pixels, PngEffort effort) {
+  AtomicFile file(path);
+  write_rgb_png(file, width, height, bit_depth, pixels, effort);
+  file.commit();
+}
+
+void write_rgb_png(AtomicFile& file, int width, int height, int bit_depth,
+                   const unsigned char* pixels, PngEffort effort) {
+  const std::filesystem::path& path = file.target();
   const std::size_t row_bytes = static_cast<std::size_t>(width) * 3 * (bit_depth / 8);
   std::vector<png_bytep> rows(static_cast<std::size_t>(height));
   for (int y = 0; y < height; ++y) {
@@ -110,9 +118,8 @@ void write_rgb_png(const std::filesystem::path& path, int width, int height, int
     throw Error(ErrorCategory::io, path.string(),
                 std::string("PNG encoding failed: ") + sink.message);
   }
-  AtomicFile file(path);
   file.write(encoded.data(), encoded.size());
-  file.commit();
+  file.finish();
 }
 
 }  // namespace io_detail
