@@ -473,4 +473,54 @@ TEST(Mp4Companions, TheyAreCommittedWithTheMovie) {
   }
 }
 
+// ---- HDF5 -------------------------------------------------------------------------------------
+
+TEST(Hdf5Write, AGroupIsNeverReplaced) {
+  if (!volren::have_hdf5()) GTEST_SKIP() << "no HDF5 in this build";
+  ScratchDir dir;
+  const fs::path file = dir / "g.h5";
+  volren::write_hdf5(file, {{"/g/a", small_volume(1.0f), std::nullopt},
+                            {"/g/b", small_volume(2.0f), std::nullopt}});
+  for (const auto existing : {volren::Hdf5Existing::write_into, volren::Hdf5Existing::replace}) {
+    try {
+      volren::write_hdf5(file, "/g", small_volume(), nullptr, existing);
+      ADD_FAILURE() << "the group was replaced";
+    } catch (const Error& e) {
+      EXPECT_EQ(e.category(), ErrorCategory::invalid_argument);
+      EXPECT_EQ(e.argument(), file.string());
+      EXPECT_TRUE(contains(e.what(), "\"/g\" is a group")) << e.what();
+    }
+  }
+  EXPECT_EQ(volren::list_hdf5_datasets(file), (std::vector<std::string>{"/g/a", "/g/b"}));
+  EXPECT_FLOAT_EQ(volren::read_hdf5(file, "/g/b").volume.at(0, 0, 0), 2.0f);
+}
+
+TEST(Hdf5Write, ValuesGoIntoADatasetOfTheSameShapeAndAnotherShapeNeedsReplace) {
+  if (!volren::have_hdf5()) GTEST_SKIP() << "no HDF5 in this build";
+  ScratchDir dir;
+  const fs::path file = dir / "v.h5";
+  const volren::Vec3 spacing{1.0f, 2.0f, 3.0f};
+  volren::write_hdf5(file, "/v", small_volume(1.0f), &spacing);
+  // Same shape and type: the values change, the attribute written before stays.
+  volren::write_hdf5(file, "/v", small_volume(5.0f));
+  volren::LoadedVolume lv = volren::read_hdf5(file, "/v");
+  EXPECT_FLOAT_EQ(lv.volume.at(1, 1, 1), 5.0f);
+  EXPECT_EQ(volren::read_hdf5_attribute(file, "/v", "element_size_um"),
+            (std::vector<double>{3.0, 2.0, 1.0}));
+  // Another shape: refused unless replace is asked for.
+  try {
+    volren::write_hdf5(file, "/v", small_volume(7.0f, {5, 5, 5}));
+    ADD_FAILURE() << "a dataset of another shape was replaced";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.category(), ErrorCategory::invalid_argument);
+    EXPECT_TRUE(contains(e.what(), "\"/v\"")) << e.what();
+  }
+  EXPECT_EQ(volren::read_hdf5(file, "/v").volume.dims(), (volren::Dims{4, 3, 2}));
+  volren::write_hdf5(file, "/v", small_volume(7.0f, {5, 5, 5}), nullptr,
+                     volren::Hdf5Existing::replace);
+  lv = volren::read_hdf5(file, "/v");
+  EXPECT_EQ(lv.volume.dims(), (volren::Dims{5, 5, 5}));
+  EXPECT_FLOAT_EQ(lv.volume.at(4, 4, 4), 7.0f);
+}
+
 }  // namespace

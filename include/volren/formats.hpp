@@ -34,10 +34,25 @@ std::vector<double> read_hdf5_attribute(const std::filesystem::path& path,
                                         const std::string& object, const std::string& name);
 /// Names of all datasets in the file ("/anatomy/average_brain", ...).
 std::vector<std::string> list_hdf5_datasets(const std::filesystem::path& path);
+/// What write_hdf5 does when the file already has an object at the dataset's path. A group is
+/// never replaced (that would delete every dataset in it): Error(invalid_argument) naming the
+/// path, whatever is asked.
+enum class Hdf5Existing {
+  /// As MATLAB's h5write: the values are written into the existing dataset when it has the
+  /// volume's shape and sample type (its attributes are kept; element_size_um is rewritten
+  /// when a spacing is given); any other dataset there is Error(invalid_argument).
+  write_into,
+  /// The existing dataset is deleted and written anew with the volume's shape, type and
+  /// attributes.
+  replace,
+};
+
 /// Writes (or adds to) an HDF5 file: dataset with shape (nz, ny, nx) and, when
-/// given, the element_size_um attribute (z, y, x).
-void write_hdf5(const std::filesystem::path& path, const std::string& dataset,
-                const Volume& volume, const Vec3* spacing_xyz = nullptr);
+/// given, the element_size_um attribute (z, y, x). An object already at the dataset's path is
+/// handled as `existing` says.
+void write_hdf5(const std::filesystem::path& path, const std::string& dataset, const Volume& volume,
+                const Vec3* spacing_xyz = nullptr,
+                Hdf5Existing existing = Hdf5Existing::write_into);
 
 /// One dataset of a new HDF5 file.
 struct Hdf5Dataset {

@@ -57,18 +57,27 @@ void cmd_h5list(const Call& c) {
       cell_of_strings(volren::list_hdf5_datasets(text(c.at(0, "filename"), "filename")), true);
 }
 
-// volren_mex('h5write', filename, dataset, data [, elementSizeXYZ])
+// volren_mex('h5write', filename, dataset, data [, elementSizeXYZ [, 'replace']])
+// As MATLAB's h5write, an existing dataset receives the values when its size and class match
+// (its attributes are kept); 'replace' replaces a dataset of another size or class. A missing
+// dataset is created (MATLAB needs h5create first). A group is never overwritten. elementSize
+// [] writes no element_size_um.
 void cmd_h5write(const Call& c) {
-  c.inputs(4);
+  c.inputs(5);
   c.outputs(0);
   const std::string file = text(c.at(0, "filename"), "filename");
   const std::string dataset = text(c.at(1, "dataset"), "dataset");
   const volren::Volume v = borrow_array(c.at(2, "data"), "data");
-  if (c.nrhs >= 4) {
+  volren::Hdf5Existing existing = volren::Hdf5Existing::write_into;
+  if (c.nrhs >= 5) {
+    if (text(c.at(4, "mode"), "mode") != "replace") invalid("mode", "must be 'replace'");
+    existing = volren::Hdf5Existing::replace;
+  }
+  if (c.nrhs >= 4 && !mxIsEmpty(c.at(3, "elementSize"))) {
     const volren::Vec3 s = vec3(finite_values(c.at(3, "elementSize"), "elementSize", 3));
-    volren::write_hdf5(file, dataset, v, &s);
+    volren::write_hdf5(file, dataset, v, &s, existing);
   } else {
-    volren::write_hdf5(file, dataset, v);
+    volren::write_hdf5(file, dataset, v, nullptr, existing);
   }
 }
 

@@ -377,31 +377,76 @@ void check_spacing(const fs::path& path, const std::string& name, const Vec3& s)
   }
 }
 
-// Adds one dataset (replacing a dataset of the same name) to an open file.
+// The dataset `name` of `file` when it has the volume's shape (nz, ny, nx) and sample type,
+// else an invalid Id.
+Id same_shape_dataset(hid_t file, const std::string& name, const Volume& volume) {
+  Id dataset(H5Dopen2(file, name.c_str(), H5P_DEFAULT), H5Dclose);
+  if (!dataset.valid()) return {};
+  Id space(H5Dget_space(dataset.get()), H5Sclose);
+  Id type(H5Dget_type(dataset.get()), H5Tclose);
+  hsize_t shape[3] = {};
+  const Dims d = volume.dims();
+  if (!space.valid() || !type.valid() || H5Sget_simple_extent_ndims(space.get()) != 3 ||
+      H5Sget_simple_extent_dims(space.get(), shape, nullptr) != 3 || shape[0] != d.z ||
+      shape[1] != d.y || shape[2] != d.x ||
+      H5Tequal(type.get(), file_type_of(volume.type())) <= 0) {
+    return {};
+  }
+  return dataset;
+}
+
+// Adds one dataset to an open file; what happens to an object already at its path is
+// `existing`'s (formats.hpp). A group is never replaced: H5Ldelete would take every dataset in
+// it along.
 void add_dataset(hid_t file, const fs::path& path, const std::string& dataset_name,
-                 const Volume& volume, const Vec3* spacing) {
+                 const Volume& volume, const Vec3* spacing, Hdf5Existing existing) {
   const std::string name = absolute_name(dataset_name);
   check_dataset_name(path, name);
   if (spacing != nullptr) check_spacing(path, name, *spacing);
+  Id dataset;
   if (H5Lexists(file, name.c_str(), H5P_DEFAULT) > 0) {
-    // The old data's space is not reclaimed (HDF5 cannot shrink files); h5repack can.
-    if (H5Ldelete(file, name.c_str(), H5P_DEFAULT) < 0) {
+    Id object(H5Oopen(file, name.c_str(), H5P_DEFAULT), H5Oclose);
+    const H5I_type_t kind = object.valid() ? H5Iget_type(object.get()) : H5I_BADID;
+    if (kind != H5I_DATASET) {
+      fail(ErrorCategory::invalid_argument, path,
+           "\"" + name + "\" is " + (kind == H5I_GROUP ? "a group" : "not a dataset") +
+               " in the file; writing a dataset there would delete it and everything in it");
+    }
+    object.close();
+    if (existing == Hdf5Existing::write_into) {
+      dataset = same_shape_dataset(file, name, volume);
+      if (!dataset.valid()) {
+        fail(ErrorCategory::invalid_argument, path,
+             "dataset \"" + name + "\" exists with another shape or sample type than the " +
+                 io_detail::dims_text(volume.dims()) + " " + to_string(volume.type()) +
+                 " volume; values are written into an existing dataset only when both match "
+                 "(replace it to change them)");
+      }
+      // Its element_size_um is written anew below when a spacing is given.
+      if (spacing != nullptr && H5Aexists(dataset.get(), "element_size_um") > 0 &&
+          H5Adelete(dataset.get(), "element_size_um") < 0) {
+        fail_hdf5(path, "cannot replace attribute element_size_um of \"" + name + "\"");
+      }
+    } else if (H5Ldelete(file, name.c_str(), H5P_DEFAULT) < 0) {
+      // The old data's space is not reclaimed (HDF5 cannot shrink files); h5repack can.
       fail_hdf5(path, "cannot replace dataset \"" + name + "\"");
     }
   }
   H5Eclear2(H5E_DEFAULT);
-  const Dims d = volume.dims();
-  const hsize_t shape[3] = {d.z, d.y, d.x};
-  Id space(H5Screate_simple(3, shape, nullptr), H5Sclose);
-  Id link_props(H5Pcreate(H5P_LINK_CREATE), H5Pclose);
-  if (!space.valid() || !link_props.valid() ||
-      H5Pset_create_intermediate_group(link_props.get(), 1) < 0) {
-    fail_hdf5(path, "cannot prepare dataset \"" + name + "\"");
+  if (!dataset.valid()) {
+    const Dims d = volume.dims();
+    const hsize_t shape[3] = {d.z, d.y, d.x};
+    Id space(H5Screate_simple(3, shape, nullptr), H5Sclose);
+    Id link_props(H5Pcreate(H5P_LINK_CREATE), H5Pclose);
+    if (!space.valid() || !link_props.valid() ||
+        H5Pset_create_intermediate_group(link_props.get(), 1) < 0) {
+      fail_hdf5(path, "cannot prepare dataset \"" + name + "\"");
+    }
+    dataset = Id(H5Dcreate2(file, name.c_str(), file_type_of(volume.type()), space.get(),
+                            link_props.get(), H5P_DEFAULT, H5P_DEFAULT),
+                 H5Dclose);
+    if (!dataset.valid()) fail_hdf5(path, "cannot create dataset \"" + name + "\"");
   }
-  Id dataset(H5Dcreate2(file, name.c_str(), file_type_of(volume.type()), space.get(),
-                        link_props.get(), H5P_DEFAULT, H5P_DEFAULT),
-             H5Dclose);
-  if (!dataset.valid()) fail_hdf5(path, "cannot create dataset \"" + name + "\"");
   if (H5Dwrite(dataset.get(), memory_type_of(volume.type()), H5S_ALL, H5S_ALL, H5P_DEFAULT,
                volume.data()) < 0) {
     fail_hdf5(path, "cannot write dataset \"" + name + "\"");
@@ -454,7 +499,7 @@ std::vector<std::string> list_hdf5_datasets(const fs::path& path) {
 }
 
 void write_hdf5(const fs::path& path, const std::string& dataset, const Volume& volume,
-                const Vec3* spacing_xyz) {
+                const Vec3* spacing_xyz, Hdf5Existing existing) {
   Hdf5Call call;
   io_detail::TemporaryOutput out(path);
   std::error_code ec;
@@ -474,7 +519,7 @@ void write_hdf5(const fs::path& path, const std::string& dataset, const Volume& 
               H5Fclose);
   }
   if (!file.valid()) fail_hdf5(path, "cannot open for writing");
-  add_dataset(file.get(), path, dataset, volume, spacing_xyz);
+  add_dataset(file.get(), path, dataset, volume, spacing_xyz, existing);
   close_file(file, path);
   out.commit();
 }
@@ -486,7 +531,8 @@ void write_hdf5(const fs::path& path, const std::vector<Hdf5Dataset>& datasets) 
           H5Fclose);
   if (!file.valid()) fail_hdf5(path, "cannot create");
   for (const Hdf5Dataset& d : datasets) {
-    add_dataset(file.get(), path, d.name, d.volume, d.spacing_xyz ? &*d.spacing_xyz : nullptr);
+    add_dataset(file.get(), path, d.name, d.volume, d.spacing_xyz ? &*d.spacing_xyz : nullptr,
+                Hdf5Existing::replace);
   }
   close_file(file, path);
   out.commit();
@@ -510,7 +556,8 @@ std::vector<double> read_hdf5_attribute(const std::filesystem::path& path, const
 std::vector<std::string> list_hdf5_datasets(const std::filesystem::path& path) {
   io_detail::throw_format_unavailable(path, "HDF5", "libhdf5-dev");
 }
-void write_hdf5(const std::filesystem::path& path, const std::string&, const Volume&, const Vec3*) {
+void write_hdf5(const std::filesystem::path& path, const std::string&, const Volume&, const Vec3*,
+                Hdf5Existing) {
   io_detail::throw_format_unavailable(path, "HDF5", "libhdf5-dev");
 }
 void write_hdf5(const std::filesystem::path& path, const std::vector<Hdf5Dataset>&) {
