@@ -267,7 +267,7 @@ std::vector<Case> battery() {
   c.push_back({.name = "g_outside_range",
                .api = [](Renderer&) { (void)volren::henyey_greenstein(4, 1.5f); },
                .api_argument = "g",
-               .api_what = "[-1, 1]",
+               .api_what = "(-1, 1)",
                .scene = [](json& s, Files&) { s["volumes"]["hg"]["henyey_greenstein"]["g"] = -1.5; },
                .scene_what = "volumes.hg.henyey_greenstein.g"});
   c.push_back({.name = "table_size_below_two",

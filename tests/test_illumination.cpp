@@ -160,16 +160,20 @@ TEST(IlluminationOriginal, LayoutDistinguishesAxes) {
   expect_near_relative(texel(t, n, 4, 2, 1), w, "(4,2,1)");
 }
 
-TEST(IlluminationOriginal, ExtremeGAreAccepted) {
-  // |g| = 1: (1 - g^2) = 0, so every texel is 0 (and 0 where the denominator
-  // vanishes too, by the header's definition); none may be NaN.
+TEST(IlluminationOriginal, GOfMagnitudeOneIsRejected) {
+  // |g| = 1: (1 - g^2) = 0, so every texel would be 0 -- a table that reflects no light.
   for (float g : {1.0f, -1.0f}) {
-    const volren::Volume t = volren::henyey_greenstein(4, g);
-    for (float v : t.view<float>()) {
-      ASSERT_TRUE(std::isfinite(v)) << "g=" << g;
-      EXPECT_EQ(v, 0.0f) << "g=" << g;
-    }
+    expect_error_naming([g] { (void)volren::henyey_greenstein(4, g); }, "g");
+    expect_error_naming([g] { (void)volren::henyey_greenstein_physical(4, g); }, "g");
   }
+  // Just inside: finite, with the forward peak (1/4pi)(1 + g)/(1 - g)^2 at cos theta = 1
+  // (texel (0, 0, 0) of the original layout).
+  const float g = 0.999f;
+  const volren::Volume t = volren::henyey_greenstein(4, g);
+  for (float v : t.view<float>()) ASSERT_TRUE(std::isfinite(v));
+  const double gd = g;
+  expect_near_relative(texel(t, 4, 0, 0, 0), (1.0 + gd) / (4 * kPi * (1.0 - gd) * (1.0 - gd)),
+                       "peak");
 }
 
 TEST(IlluminationPhysical, TexelsMatchEq5) {

@@ -878,7 +878,7 @@ class RandomScene {
   void camera(json& s, bool stereo) {
     if (coin(0.2)) return;
     json c = json::object();
-    if (coin()) c["focal_length"] = positive();
+    if (coin()) c["focal_length"] = std::min(positive(), 1e18);  // Camera::kMaxFocalLength
     if (coin()) c["distance"] = any_float();
     if (coin()) c["x_offset"] = stereo ? 0.0 : any_float();
     const int r = range(0, 2);
@@ -1020,7 +1020,7 @@ class RandomScene {
         if (r == 1) key["rotate"] = rotate_list();
         if (r == 2) key["rotation"] = rotation();
         if (coin()) key["distance"] = any_float();
-        if (coin()) key["focal_length"] = positive();
+        if (coin()) key["focal_length"] = std::min(positive(), 1e18);
         keys.push_back(key);
       }
       a["camera_keyframes"] = keys;

@@ -276,6 +276,74 @@ TEST_F(Validation, NonFiniteCamera) {
   expect_usable();
 }
 
+// From f = 1.8e19 on, the length of a ray direction (u, v, f) overflows float and every ray
+// misses the box: a black image, which used to come back without a word.
+TEST_F(Validation, FocalLengthBeyondFloatRaysIsRejected) {
+  const Pass p = valid_pass();
+  for (float f : {2e19f, 1e30f, 3e38f, 1.0000001e18f}) {
+    Camera c = valid_camera();
+    c.focal_length = f;
+    const std::string w = expect_error([&] { (void)render(p, c); }, "camera.focal_length");
+    EXPECT_TRUE(contains(w, "1e18")) << w;
+    expect_usable();
+  }
+  // At the bound the image is a magnified view of the ray through the centre: finite.
+  Camera c = valid_camera();
+  c.focal_length = Camera::kMaxFocalLength;
+  for (float v : render(p, c).rgba) ASSERT_TRUE(std::isfinite(v));
+}
+
+// A light of colour 3.4e38 is finite, but the light reflected by a sample (its colour times
+// f_r = 1e4 times the table's phase value) is not: the image would hold Inf. The render fails
+// naming the light instead.
+TEST_F(Validation, ImageOverflowingFloatIsAnErrorNamingTheLargestInput) {
+  Pass p = valid_pass();
+  p.lights[0].color = {3.4e38f, 3.4e38f, 3.4e38f};
+  p.factors.reflection = 1e4f;
+  std::string w = expect_render_error(p, "passes[0].lights[0].color");
+  EXPECT_TRUE(contains(w, "NaN/Inf")) << w;
+  // Emission: e * step * C with f_e = 3.4e38, C = 100 and a step of about 0.06.
+  p = valid_pass();
+  p.factors.emission = 3.4e38f;
+  p.color = {100.0f, 100.0f, 100.0f};
+  w = expect_render_error(p, "passes[0].factors.emission");
+  // Negative absorption makes light grow along the ray; it is named before anything else.
+  p = valid_pass();
+  p.factors.absorption = -3e3f;
+  (void)renderer_.take_warnings();
+  w = expect_render_error(p, "passes[0].factors.absorption");
+  EXPECT_TRUE(contains(w, "negative absorption")) << w;
+}
+
+TEST_F(Validation, AllowedNonFiniteVoxelsGiveZeroPixelsAndAWarning) {
+  Pass p = valid_pass();
+  p.absorption = with_bad_voxels(kDims, 4, kNaN);
+  p.allow_nonfinite = true;
+  (void)renderer_.take_warnings();
+  const Image img = render(p);
+  for (float v : img.rgba) ASSERT_TRUE(std::isfinite(v));
+  const auto ws = renderer_.take_warnings();
+  const volren::Warning* w = find_code(ws, "nonfinite_pixels");
+  ASSERT_NE(w, nullptr) << "no nonfinite_pixels warning";
+  EXPECT_TRUE(contains(w->message, "passes[0]")) << w->message;
+  // A ray that samples a NaN voxel is NaN in all four channels, now 0; every other ray is that
+  // of the same scene without the NaN voxels.
+  Pass clean = valid_pass();
+  clean.absorption = Volume::from_vector(kDims, blob(kDims));
+  const Image ref = render(clean);
+  std::size_t zeroed = 0;
+  for (std::size_t px = 0; px < img.rgba.size(); px += 4) {
+    const float* a = img.rgba.data() + px;
+    const float* b = ref.rgba.data() + px;
+    const bool as_clean = a[0] == b[0] && a[1] == b[1] && a[2] == b[2] && a[3] == b[3];
+    const bool zero = a[0] == 0.0f && a[1] == 0.0f && a[2] == 0.0f && a[3] == 0.0f;
+    EXPECT_TRUE(as_clean || zero) << "pixel " << px / 4;
+    zeroed += !as_clean;
+  }
+  EXPECT_GT(zeroed, 0u) << "no ray met a NaN voxel";
+  expect_usable();
+}
+
 // --- passes ----------------------------------------------------------------
 
 TEST_F(Validation, OpacityThreshold) {

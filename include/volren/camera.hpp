@@ -6,6 +6,9 @@
 namespace volren {
 
 struct Camera {
+  /// The largest focal_length validate() accepts (ray directions overflow float near 1.8e19).
+  static constexpr float kMaxFocalLength = 1e18f;
+
   /// Columns are the camera axes x^, y^, z^ in world coordinates.
   Mat3 rotation = Mat3::identity();
   /// Distance from the eye to the box centre along -z^.
@@ -21,8 +24,9 @@ struct Camera {
   /// Eye position o = c*x^ - d*z^.
   Vec3 eye() const;
 
-  /// Throws Error(invalid_argument) naming the field when a value is not
-  /// finite, focal_length <= 0, or rotation is not orthonormal (tolerance 1e-3).
+  /// Throws Error(invalid_argument) naming the field when a value is not finite,
+  /// focal_length is not in (0, kMaxFocalLength], or rotation is not orthonormal (tolerance
+  /// 1e-3).
   void validate() const;
 };
 

@@ -34,6 +34,8 @@
 
 %!error id=volren:invalidArgument HenyeyGreenstein(8, 1.5)
 %!error id=volren:invalidArgument HenyeyGreenstein(8, -1.01)
+%!error <delta function> HenyeyGreenstein(8, 1)
+%!error <delta function> HenyeyGreenstein(8, -1)
 %!error id=volren:invalidArgument HenyeyGreenstein(1)
 %!error id=volren:invalidArgument HenyeyGreenstein(2.5)
 %!error id=volren:invalidArgument HenyeyGreenstein('a')

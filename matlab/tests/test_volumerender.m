@@ -242,7 +242,21 @@
 %! r = small_scene(d);
 %! r.AllowNonFinite = true;
 %! warning('off', 'volren:noReflectedLight', 'local');
+%! warning('off', 'volren:nonfinitePixels', 'local');
 %! r.render();
+
+%!test  % the pixels of rays through such voxels are 0, with a warning, never NaN or Inf
+%! d = ones(4, 4, 4);
+%! d(2) = Inf;
+%! r = small_scene(d);
+%! r.AllowNonFinite = true;
+%! warning('off', 'volren:noReflectedLight', 'local');
+%! warning('off', 'volren:nonfiniteVoxels', 'local');
+%! lastwarn('');
+%! img = r.render();
+%! [~, id] = lastwarn();
+%! assert(id, 'volren:nonfinitePixels');
+%! assert(all(isfinite(img(:))));
 
 %!warning id=volren:negativeAbsorption
 %! warning('off', 'volren:noReflectedLight', 'local');

@@ -2,6 +2,7 @@
 #include "volren/camera.hpp"
 
 #include <cmath>
+#include <cstdio>
 #include <string>
 
 #include "volren/error.hpp"
@@ -30,6 +31,16 @@ void Camera::validate() const {
   if (!(focal_length > 0.0f)) {
     throw Error(ErrorCategory::invalid_argument, "camera.focal_length",
                 "must be > 0, got " + std::to_string(focal_length));
+  }
+  // A ray's direction (u, v, f) is normalized in float: its length overflows from f = 1.8e19
+  // on, and every ray then misses the box (a black image). The bound leaves a wide margin.
+  if (focal_length > kMaxFocalLength) {
+    char got[32];
+    std::snprintf(got, sizeof got, "%g", static_cast<double>(focal_length));
+    throw Error(ErrorCategory::invalid_argument, "camera.focal_length",
+                std::string("must be <= 1e18 (a field of view of 2e-18 radians; larger values "
+                            "overflow the ray directions in float), got ") +
+                    got);
   }
   for (const auto& row : rotation.m) {
     for (float v : row) {

@@ -24,9 +24,14 @@ void validate_table_args(int n, float g) {
     throw Error(ErrorCategory::invalid_argument, "n",
                 "illumination table size must be >= 2, got " + std::to_string(n));
   }
-  if (!(g >= -1.0f && g <= 1.0f)) {
+  // At |g| = 1 the phase function is a delta function: (1 - g^2) makes every texel 0, a table
+  // that reflects no light at all, so it is refused rather than returned.
+  if (!(g > -1.0f && g < 1.0f)) {
     throw Error(ErrorCategory::invalid_argument, "g",
-                "anisotropy must be in [-1, 1], got " + std::to_string(g));
+                "anisotropy must be in (-1, 1), got " + std::to_string(g) +
+                    (std::abs(g) == 1.0f ? " (at |g| = 1 the phase function is a delta "
+                                           "function, which a table holds as zeros)"
+                                         : ""));
   }
 }
 
@@ -40,7 +45,8 @@ Volume make_table(int n, float g, CosTheta cos_theta) {
   for (int c = 0; c < n; ++c) {
     for (int a = 0; a < n; ++a) {
       for (int b = 0; b < n; ++b) {
-        const std::size_t idx = static_cast<std::size_t>(c) * un * un + static_cast<std::size_t>(a) * un + b;
+        const std::size_t idx =
+            static_cast<std::size_t>(c) * un * un + static_cast<std::size_t>(a) * un + b;
         data[idx] = static_cast<float>(henyey_greenstein_phase(cos_theta(a, b, c), g));
       }
     }
@@ -54,7 +60,8 @@ Volume henyey_greenstein(int n, float g) {
   const double step = std::numbers::pi / n;
   return make_table(n, g, [step](int a, int b, int c) {
     const double alpha = a * step, beta = b * step, gamma = c * step;
-    // lo' = Rx(gamma) (sin a, 0, cos a) = (sin a, -sin g cos a, cos g cos a); li = (sin b, 0, cos b).
+    // lo' = Rx(gamma) (sin a, 0, cos a) = (sin a, -sin g cos a, cos g cos a); li = (sin b, 0, cos
+    // b).
     return std::sin(alpha) * std::sin(beta) + std::cos(gamma) * std::cos(alpha) * std::cos(beta);
   });
 }

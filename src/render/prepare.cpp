@@ -13,8 +13,8 @@ namespace volren::detail {
 float default_step(const Dims& n) {
   const double x = static_cast<double>(n.x), y = static_cast<double>(n.y),
                z = static_cast<double>(n.z);
-  const double m = std::min({std::sqrt(x * x + y * y), std::sqrt(y * y + z * z),
-                             std::sqrt(x * x + z * z)});
+  const double m =
+      std::min({std::sqrt(x * x + y * y), std::sqrt(y * y + z * z), std::sqrt(x * x + z * z)});
   return static_cast<float>(1.0 / (2.2 * m));
 }
 
@@ -99,11 +99,11 @@ PreparedScene prepare_scene(std::span<const Pass> passes, const Camera& camera, 
     const std::string at = "passes[" + std::to_string(i) + "]";
     if (!pass.emission) fail(at + ".emission", "an emission volume is required");
     if (!pass.absorption) fail(at + ".absorption", "an absorption volume is required");
-    const int given = pass.gradient_x.has_value() + pass.gradient_y.has_value() +
-                      pass.gradient_z.has_value();
+    const int given =
+        pass.gradient_x.has_value() + pass.gradient_y.has_value() + pass.gradient_z.has_value();
     if (given != 0 && given != 3) {
-      fail(at + ".gradient", "give all three gradient volumes (x, y, z) or none, got " +
-                                 std::to_string(given));
+      fail(at + ".gradient",
+           "give all three gradient volumes (x, y, z) or none, got " + std::to_string(given));
     }
     if (!(pass.opacity_threshold > 0.0f && pass.opacity_threshold <= 1.0f)) {
       fail(at + ".opacity_threshold", "must be in (0, 1], got " + str(pass.opacity_threshold));
@@ -146,8 +146,8 @@ PreparedScene prepare_scene(std::span<const Pass> passes, const Camera& camera, 
                                        " negative voxels (they add light instead of absorbing)"});
     }
     if (pass.factors.absorption < 0.0f) {
-      warn({"negative_absorption", at + ".factors.absorption: is negative (" +
-                                       str(pass.factors.absorption) + ")"});
+      warn({"negative_absorption",
+            at + ".factors.absorption: is negative (" + str(pass.factors.absorption) + ")"});
     }
     const bool illuminate = pass.illumination.has_value() && !pass.lights.empty();
     if (!illuminate) {
@@ -166,7 +166,8 @@ PreparedScene prepare_scene(std::span<const Pass> passes, const Camera& camera, 
       if (mf.mask.empty()) fail(mat + ".mask", "the mask is empty");
       if (mf.mask.leaves().size() > static_cast<std::size_t>(core::kMaxMaskLeaves) ||
           mf.mask.program().size() > static_cast<std::size_t>(core::kMaxMaskProgram)) {
-        fail(mat + ".mask", "combines more than " + std::to_string(core::kMaxMaskLeaves) + " volumes");
+        fail(mat + ".mask",
+             "combines more than " + std::to_string(core::kMaxMaskLeaves) + " volumes");
       }
       require_finite(mf.factors.emission, mat + ".factors.emission");
       require_finite(mf.factors.absorption, mat + ".factors.absorption");
@@ -187,8 +188,8 @@ PreparedScene prepare_scene(std::span<const Pass> passes, const Camera& camera, 
       mask.f_a = mf.factors.absorption;
       mask.f_r = mf.factors.reflection;
       if (mf.factors.absorption < 0.0f) {
-        warn({"negative_absorption", mat + ".factors.absorption: is negative (" +
-                                         str(mf.factors.absorption) + ")"});
+        warn({"negative_absorption",
+              mat + ".factors.absorption: is negative (" + str(mf.factors.absorption) + ")"});
       }
     }
 
@@ -206,18 +207,18 @@ PreparedScene prepare_scene(std::span<const Pass> passes, const Camera& camera, 
     // box coordinates become NaN (found by fuzz_scene).
     for (float b : {p.box_half.y, p.box_half.z}) {
       if (!(b >= 1e-30f && b <= 1e30f)) {
-        fail(at + ".element_size", "gives a box of half-extents (1, " + num(p.box_half.y) + ", " +
-                                       num(p.box_half.z) +
-                                       "); the ratios of s*n between axes must lie in [1e-30, 1e30]");
+        fail(at + ".element_size",
+             "gives a box of half-extents (1, " + num(p.box_half.y) + ", " + num(p.box_half.z) +
+                 "); the ratios of s*n between axes must lie in [1e-30, 1e30]");
       }
     }
     p.color = pass.color;
     p.step = pass.step ? *pass.step : default_step(n);
     // The longest segment inside the box is its diagonal 2|b| (found by fuzz_scene: a step of
     // 1e-30 overflowed the integrator's int sample count; small steps took hours).
-    const double diagonal = 2.0 * std::sqrt(double(p.box_half.x) * p.box_half.x +
-                                            double(p.box_half.y) * p.box_half.y +
-                                            double(p.box_half.z) * p.box_half.z);
+    const double diagonal =
+        2.0 * std::sqrt(double(p.box_half.x) * p.box_half.x + double(p.box_half.y) * p.box_half.y +
+                        double(p.box_half.z) * p.box_half.z);
     if (diagonal / p.step > core::kMaxSamplesPerRay - 1) {
       fail(at + ".step", std::string(pass.step ? "" : "the default ") + "step " + num(p.step) +
                              " gives " + num(diagonal / p.step) +
@@ -236,6 +237,114 @@ PreparedScene prepare_scene(std::span<const Pass> passes, const Camera& camera, 
     scene.passes.push_back(std::move(pp));
   }
   return scene;
+}
+
+namespace {
+
+/// The largest |value| of a volume's samples (uint samples read as at most 1).
+double max_abs(const Volume& v) {
+  if (v.type() != SampleType::float32) return 1.0;
+  double m = 0.0;
+  for (float x : v.view<float>()) {
+    if (std::isfinite(x)) m = std::max(m, static_cast<double>(std::abs(x)));
+  }
+  return m;
+}
+
+bool has_nonfinite_voxels(const Pass& pass) {
+  const auto bad = [](const Volume& v) { return v.stats().nonfinite > 0; };
+  if ((pass.emission && bad(*pass.emission)) || (pass.absorption && bad(*pass.absorption)) ||
+      bad(pass.reflection) || (pass.illumination && bad(*pass.illumination))) {
+    return true;
+  }
+  if (pass.has_precomputed_gradient() &&
+      (bad(*pass.gradient_x) || bad(*pass.gradient_y) || bad(*pass.gradient_z))) {
+    return true;
+  }
+  for (const MaskedFactors& mf : pass.masks) {
+    for (const Mask::Leaf& leaf : mf.mask.leaves()) {
+      if (bad(leaf.volume)) return true;
+    }
+  }
+  return false;
+}
+
+}  // namespace
+
+void check_rendered_image(std::span<const Pass> passes, Image& image,
+                          const std::function<void(Warning)>& warn) {
+  std::size_t nonfinite = 0;
+  for (float v : image.rgba) nonfinite += std::isfinite(v) ? 0 : 1;
+  if (nonfinite == 0) return;
+
+  std::string allowed;
+  for (std::size_t i = 0; i < passes.size(); ++i) {
+    if (passes[i].allow_nonfinite && has_nonfinite_voxels(passes[i])) {
+      allowed += (allowed.empty() ? "passes[" : ", passes[") + std::to_string(i) + "]";
+    }
+  }
+  if (!allowed.empty()) {
+    for (float& v : image.rgba) {
+      if (!std::isfinite(v)) v = 0.0f;
+    }
+    // No count in the message: a movie would repeat the warning with every frame's.
+    warn({"nonfinite_pixels", "image: NaN/Inf values from the NaN/Inf voxels allowed in " +
+                                  allowed + " were set to 0"});
+    return;
+  }
+
+  // Every input is finite (prepare_scene checked), so the light along some rays overflowed.
+  // Negative absorption makes light grow exponentially along a ray (it was warned about).
+  for (std::size_t i = 0; i < passes.size(); ++i) {
+    const Pass& pass = passes[i];
+    const std::string at = "passes[" + std::to_string(i) + "]";
+    std::string negative;
+    if (pass.factors.absorption < 0.0f) negative = at + ".factors.absorption";
+    if (pass.absorption && pass.absorption->stats().negative > 0) negative = at + ".absorption";
+    if (!negative.empty()) {
+      throw Error(ErrorCategory::invalid_argument, negative,
+                  "the rendered image holds " + std::to_string(nonfinite) +
+                      " NaN/Inf values: negative absorption made the light along some rays "
+                      "exceed float's range (3.4e38)");
+    }
+  }
+  // Otherwise the largest input is the likely cause.
+  std::string cause = "passes";
+  double largest = 0.0;
+  const auto consider = [&](double value, const std::string& name) {
+    if (std::abs(value) > largest) {
+      largest = std::abs(value);
+      cause = name;
+    }
+  };
+  const auto consider3 = [&](Vec3 v, const std::string& name) {
+    consider(std::max({std::abs(v.x), std::abs(v.y), std::abs(v.z)}), name);
+  };
+  for (std::size_t i = 0; i < passes.size(); ++i) {
+    const Pass& pass = passes[i];
+    const std::string at = "passes[" + std::to_string(i) + "]";
+    consider(pass.factors.emission, at + ".factors.emission");
+    consider(pass.factors.absorption, at + ".factors.absorption");
+    consider(pass.factors.reflection, at + ".factors.reflection");
+    consider3(pass.color, at + ".color");
+    for (std::size_t l = 0; l < pass.lights.size(); ++l) {
+      consider3(pass.lights[l].color, at + ".lights[" + std::to_string(l) + "].color");
+    }
+    for (const MaskedFactors& mf : pass.masks) {
+      consider(mf.factors.emission, at + ".masks[0].factors.emission");
+      consider(mf.factors.absorption, at + ".masks[0].factors.absorption");
+      consider(mf.factors.reflection, at + ".masks[0].factors.reflection");
+    }
+    if (pass.emission) consider(max_abs(*pass.emission), at + ".emission");
+    if (pass.absorption) consider(max_abs(*pass.absorption), at + ".absorption");
+    consider(max_abs(pass.reflection), at + ".reflection");
+    if (pass.illumination) consider(max_abs(*pass.illumination), at + ".illumination");
+  }
+  throw Error(ErrorCategory::invalid_argument, cause,
+              "the rendered image holds " + std::to_string(nonfinite) +
+                  " NaN/Inf values: the light along some rays exceeds float's range (3.4e38); "
+                  "the largest value of the scene is this one's, " +
+                  num(largest));
 }
 
 }  // namespace volren::detail

@@ -8,6 +8,7 @@
 
 #include "render/backend.hpp"
 #include "volren/camera.hpp"
+#include "volren/image.hpp"
 #include "volren/pass.hpp"
 #include "volren/renderer.hpp"
 
@@ -27,5 +28,13 @@ core::CameraParams make_camera_params(const Camera& camera, int width, int heigh
 PreparedScene prepare_scene(std::span<const Pass> passes, const Camera& camera, int width,
                             int height, int max_image_dimension,
                             const std::function<void(Warning)>& warn);
+
+/// Checks a rendered image, so no NaN or Inf leaves the renderer. Where a pass renders NaN/Inf
+/// voxels it was allowed to (Pass::allow_nonfinite), the non-finite values become 0 and `warn`
+/// says so (code "nonfinite_pixels"). Otherwise every input was finite and the light of some
+/// rays overflowed float: Error(invalid_argument) naming the largest input (a light colour, a
+/// factor, a colour or a volume) and the count.
+void check_rendered_image(std::span<const Pass> passes, Image& image,
+                          const std::function<void(Warning)>& warn);
 
 }  // namespace volren::detail

@@ -116,6 +116,7 @@ void Renderer::render_into(std::span<const Pass> passes, const Camera& camera, i
     out = Image(width, height);
   }
   impl_->render(scene, out);
+  detail::check_rendered_image(passes, out, [this](Warning w) { warn(std::move(w)); });
 }
 
 void Renderer::warn(Warning w) {
