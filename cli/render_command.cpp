@@ -74,11 +74,19 @@ auto with_flag_names(F&& call) {
   try {
     return call();
   } catch (const Error& e) {
-    for (const char* name : {"output", "frames", "frame"}) {
+    for (const char* name : {"output", "frames", "frame", "threads"}) {
       if (e.argument() == name) throw Error(e.category(), std::string("--") + name, e.rule());
     }
     throw;
   }
+}
+
+/// "removed 10 frames of an earlier sequence (f_0030.png to f_0039.png)".
+std::string removed_text(const volren::RenderFileReport& r) {
+  const std::size_t n = r.removed.size();
+  return "removed " + std::to_string(n) + (n == 1 ? " frame" : " frames") +
+         " of an earlier sequence (" + r.removed.front().filename().string() +
+         (n > 1 ? " to " + r.removed.back().filename().string() : "") + ")";
 }
 
 /// What an interrupted movie kept: "K of N frames written to OUT (f_0000.png to f_0011.png)".
@@ -99,6 +107,7 @@ std::string kept_text(const volren::RenderFileReport& r, const fs::path& out) {
                         " frames rendered before the interrupt"
                   : "; the sequence range was not complete, so no frame was finished";
   }
+  if (!r.removed.empty()) text += "; " + removed_text(r);
   return text;
 }
 
@@ -154,7 +163,11 @@ RenderCommand::RenderCommand(CLI::App& app) : args_(std::make_unique<Args>()) {
       ->required();
   command_->add_option("--backend", a.backend, "auto | cpu | cuda; overrides the scene's backend")
       ->check(CLI::IsMember({"auto", "cpu", "cuda"}));
-  command_->add_option("--threads", a.threads, "CPU worker threads (0 = all hardware threads)")
+  command_
+      ->add_option("--threads", a.threads,
+                   "CPU worker threads (0 = all hardware threads); at most 4 x the hardware "
+                   "threads, within [64, 1024] (" +
+                       std::to_string(volren::max_cpu_threads()) + " here)")
       ->check(CLI::Range(0, kIntMax));
   command_->add_option("--device", a.device, "CUDA device ordinal")->check(CLI::Range(0, kIntMax));
   command_->add_option("--width", a.width, "Image width in pixels (overrides the scene)")
@@ -201,7 +214,7 @@ int RenderCommand::run() const {
       args.backend.empty() ? file.backend() : volren::parse_backend(args.backend, "--backend");
   options.threads = args.threads;
   options.device = args.device;
-  volren::Renderer renderer(options);
+  volren::Renderer renderer = with_flag_names([&] { return volren::Renderer(options); });
   renderer.set_warning_handler(
       [](const volren::Warning& w) { std::cerr << "volren: warning: " << w.message << "\n"; });
 
@@ -240,8 +253,10 @@ int RenderCommand::run() const {
   bar.finish();
   if (report.sequence.cancelled) {
     std::cerr << "volren: interrupted: " << kept_text(report, out) << "\n";
-    return 128 + SignalHandlers::received();  // as shells report a signal: 130 INT, 143 TERM
+    // As shells report a signal: 130 INT, 143 TERM, 129 HUP.
+    return 128 + SignalHandlers::received();
   }
+  if (!report.removed.empty()) note(removed_text(report));
   if (args.verbose) print_verbose(renderer, scene, report);
   return 0;
 }
