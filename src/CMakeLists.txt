@@ -79,6 +79,13 @@ if(VOLREN_TEEM_INCLUDE_DIR AND VOLREN_TEEM_LIBRARY)
   target_include_directories(volren SYSTEM PUBLIC ${VOLREN_TEEM_INCLUDE_DIR})
   target_link_libraries(volren PUBLIC ${VOLREN_TEEM_LIBRARY})
   target_compile_definitions(volren PUBLIC VOLREN_HAVE_NRRD=1)
+  # bzip2-encoded NRRD data has no useful bound on its expansion; with libbz2 the reader counts
+  # the decompressed bytes before teem allocates them (docs/reliability.md).
+  find_package(BZip2 QUIET)
+  if(BZIP2_FOUND)
+    target_link_libraries(volren PRIVATE BZip2::BZip2)
+    target_compile_definitions(volren PRIVATE VOLREN_HAVE_BZIP2=1)
+  endif()
 else()
   list(APPEND _volren_formats_missing "NRRD (libteem-dev)")
 endif()

@@ -765,7 +765,8 @@ TEST(FuzzRegressions, NrrdReaderAcceptsOnlyNrrdFiles) {
   }
 }
 
-// read_nifti let libnifti allocate nvox * nbyper from the header before any check.
+// read_nifti let libnifti allocate nvox * nbyper from the header before any check. The header
+// is refused before that now (its vox_offset is not a byte offset either).
 TEST(FuzzRegressions, NiftiDataSizeIsCheckedBeforeLibniftiAllocates) {
   if (!volren::have_nifti()) GTEST_SKIP() << "no NIfTI support in this build";
   const fs::path p = fs::path(VOLREN_SOURCE_DIR) / "fuzz" / "regressions" / "nifti" /
@@ -778,12 +779,14 @@ TEST(FuzzRegressions, NiftiDataSizeIsCheckedBeforeLibniftiAllocates) {
     (void)volren::read_nifti(p);
     ADD_FAILURE() << "read";
   } catch (const volren::Error& e) {
-    EXPECT_EQ(e.category(), ErrorCategory::out_of_host_memory) << e.what();
+    EXPECT_TRUE(e.category() == ErrorCategory::io ||
+                e.category() == ErrorCategory::invalid_argument)
+        << e.what();
     EXPECT_EQ(e.argument(), p.string());
   }
 }
 
-// A NRRD header's sizes are checked against the host-memory limit before teem allocates them.
+// A NRRD header's sizes are checked against its data before teem allocates them.
 TEST(FuzzRegressions, NrrdHeaderSizeIsCheckedBeforeTeemAllocates) {
   if (!volren::have_nrrd()) GTEST_SKIP() << "no NRRD support in this build";
   ScratchDir dir;
@@ -794,8 +797,10 @@ TEST(FuzzRegressions, NrrdHeaderSizeIsCheckedBeforeTeemAllocates) {
     (void)volren::read_nrrd(p);
     ADD_FAILURE() << "read";
   } catch (const volren::Error& e) {
-    EXPECT_EQ(e.category(), ErrorCategory::out_of_host_memory) << e.what();
+    EXPECT_EQ(e.category(), ErrorCategory::io) << e.what();
     EXPECT_EQ(e.argument(), p.string());
+    EXPECT_TRUE(contains(e.what(), "claims 100000x100000x100000 float32")) << e.what();
+    EXPECT_TRUE(contains(e.what(), "holds 4 bytes")) << e.what();
   }
 }
 

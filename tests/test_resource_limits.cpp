@@ -125,6 +125,31 @@ TEST(HostLimit, LiveVolumesCountAndAreReleased) {
   EXPECT_NO_THROW((void)Volume::zeros({600 * 1024, 1, 1}, SampleType::uint8));
 }
 
+TEST(HostLimit, ReservationsAreCheckedAndCountUntilReleased) {
+  const std::size_t before = volren::host_bytes_in_use();
+  HostLimit limit(before + 1 * kMiB);
+  std::optional<volren::HostMemoryReservation> held(std::in_place, 600 * 1024, "buffer");
+  EXPECT_EQ(volren::host_bytes_in_use(), before + 600 * 1024);
+  // The reservation and a volume share the limit.
+  const Error e = expect_error(
+      [] {
+        (void)Volume::zeros({600 * 1024, 1, 1}, SampleType::uint8);
+      },
+      ErrorCategory::out_of_host_memory);
+  EXPECT_TRUE(contains(e.what(), "already held")) << e.what();
+  const Error big = expect_error([] { volren::HostMemoryReservation r(2 * kMiB, "second"); },
+                                 ErrorCategory::out_of_host_memory);
+  EXPECT_EQ(big.argument(), "second");
+  volren::HostMemoryReservation moved = std::move(*held);
+  held.reset();
+  EXPECT_EQ(volren::host_bytes_in_use(), before + 600 * 1024);
+  moved.release();
+  EXPECT_EQ(volren::host_bytes_in_use(), before);
+  expect_error([] { volren::HostMemoryReservation r(kSizeMax / 2, 4, "count"); },
+               ErrorCategory::out_of_host_memory);
+  EXPECT_EQ(volren::host_bytes_in_use(), before);
+}
+
 TEST(HostLimit, ReadRawChecksAfterTheSizeMatchesAndBeforeReading) {
   ScratchDir dir;
   const auto path = dir.write("big.raw", std::string(2 * kMiB, '\x01'));

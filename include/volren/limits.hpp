@@ -3,8 +3,9 @@
 // std::bad_alloc, an OOM kill or hours of swapping (docs/reliability.md).
 //
 // The limit is process-wide and covers the owning volumes volren holds (their bytes are
-// counted while they live) plus the allocation being asked for. Caller-owned memory
-// (Volume::borrow) is not counted. The check is advisory under concurrency: two threads that
+// counted while they live), the buffers counted by HostMemoryReservation (a reader's copy before
+// conversion, a front end's output arrays) and the allocation being asked for. Caller-owned
+// memory (Volume::borrow) is not counted. The check is advisory under concurrency: two threads that
 // both pass it may together exceed the limit by one allocation each.
 #pragma once
 
@@ -19,7 +20,7 @@ namespace volren {
 void set_max_host_bytes(std::size_t bytes);
 /// The limit now in force.
 std::size_t max_host_bytes();
-/// Bytes held by owning volumes that are alive now.
+/// Bytes held now by owning volumes and by HostMemoryReservations (below).
 std::size_t host_bytes_in_use();
 
 /// Throws Error(out_of_host_memory, argument, ...) stating the bytes needed, the bytes in use
@@ -29,6 +30,31 @@ void check_host_allocation(std::size_t bytes, const std::string& argument);
 /// overflows size_t.
 void check_host_allocation(std::size_t count, std::size_t element_size,
                            const std::string& argument);
+
+/// Memory volren does not hold as a volume but that must share the limit while it exists: a
+/// reader's buffer before conversion, a front end's output arrays. The constructor checks
+/// `bytes` like check_host_allocation (throwing Error(out_of_host_memory) naming `argument`)
+/// and then counts them in host_bytes_in_use() until the reservation is destroyed, so every
+/// check made meanwhile sees them.
+class HostMemoryReservation {
+ public:
+  HostMemoryReservation() = default;
+  HostMemoryReservation(std::size_t bytes, const std::string& argument);
+  /// As above for `count` elements of `element_size` bytes (an overflowing product throws).
+  HostMemoryReservation(std::size_t count, std::size_t element_size, const std::string& argument);
+  ~HostMemoryReservation();
+  HostMemoryReservation(HostMemoryReservation&& other) noexcept;
+  HostMemoryReservation& operator=(HostMemoryReservation&& other) noexcept;
+  HostMemoryReservation(const HostMemoryReservation&) = delete;
+  HostMemoryReservation& operator=(const HostMemoryReservation&) = delete;
+
+  std::size_t bytes() const { return bytes_; }
+  /// Stops counting now (the memory was freed, or a volume that counts it took it over).
+  void release() noexcept;
+
+ private:
+  std::size_t bytes_ = 0;
+};
 
 /// Parses a byte count: digits with an optional fraction and an optional binary suffix
 /// K, M, G, T (optionally followed by "iB" or "B", any case): "4096", "512M", "1.5GiB".

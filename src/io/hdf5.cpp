@@ -1,6 +1,11 @@
 // HDF5 volumes through the libhdf5 C API: the case-study file layout of SPEC §13 (datasets of
 // shape (nz, ny, nx), attribute element_size_um stored z, y, x).
 //
+// Before a dataset is read, its claimed size (shape x type) is compared with the storage the
+// file has for it (volume_sources.hpp): contiguous and compact data exactly, chunked data with
+// the deflate bound, external raw files exactly. Every other file libhdf5 would open for a read
+// (external raw files, targets of external links) must be a regular file.
+//
 // libhdf5 prints its error stack to stderr by default; every entry point here silences that
 // for its duration (restoring the caller's setting afterwards) and turns failures into
 // volren::Error carrying HDF5's own description. One mutex serializes volren's HDF5 calls, as
@@ -16,7 +21,9 @@
 
 #include <cmath>
 #include <cstdint>
+#include <cstdlib>
 #include <mutex>
+#include <optional>
 #include <string>
 #include <system_error>
 #include <utility>
@@ -169,9 +176,81 @@ std::string names_text(const std::vector<std::string>& names) {
   return out;
 }
 
+// Link access for reading by name: an external link makes libhdf5 open another file, which
+// is refused unless every place libhdf5 looks for it (H5F_prefix_open_file: the name as
+// given, the HDF5_EXT_PREFIX directories, the parent file's directory, the working directory)
+// holds a regular file or nothing.
+class LinkAccess {
+ public:
+  explicit LinkAccess(const fs::path& path) : path_(path) {
+    lapl_ = Id(H5Pcreate(H5P_LINK_ACCESS), H5Pclose);
+    if (!lapl_.valid() || H5Pset_elink_cb(lapl_.get(), &LinkAccess::check, this) < 0) {
+      fail_hdf5(path, "cannot prepare link access");
+    }
+  }
+  hid_t get() const { return lapl_.get(); }
+  /// Throws the refusal of an external link target, if the last call made one.
+  void rethrow() {
+    if (refused_) {
+      H5Eclear2(H5E_DEFAULT);
+      const Error e = *refused_;
+      refused_.reset();
+      throw e;
+    }
+  }
+
+ private:
+  static herr_t check(const char* parent, const char*, const char* child, const char*, unsigned*,
+                      hid_t, void* self) {
+    auto* access = static_cast<LinkAccess*>(self);
+    try {
+      const fs::path target(child);
+      const fs::path base = target.filename();
+      const fs::path parent_dir = fs::path(parent).parent_path();
+      std::vector<fs::path> candidates{target};
+      if (const char* env = std::getenv("HDF5_EXT_PREFIX"); env != nullptr) {
+        std::string list(env);
+        for (std::size_t start = 0; start <= list.size();) {
+          std::size_t end = list.find(':', start);
+          if (end == std::string::npos) end = list.size();
+          std::string prefix = list.substr(start, end - start);
+          if (prefix.rfind("${ORIGIN}", 0) == 0) prefix = parent_dir.string() + prefix.substr(9);
+          if (!prefix.empty()) candidates.push_back(fs::path(prefix) / base);
+          start = end + 1;
+        }
+      }
+      candidates.push_back(parent_dir / base);
+      candidates.push_back(base);
+      std::error_code ec;
+      candidates.push_back(fs::weakly_canonical(parent, ec).parent_path() / base);
+      for (const fs::path& c : candidates) {
+        const fs::file_status status = fs::status(c, ec);
+        if (!ec && fs::exists(status) && !fs::is_regular_file(status)) {
+          throw Error(ErrorCategory::io, access->path_.string(),
+                      "external link to " + std::string(child) + " leads to " + c.string() +
+                          ", which is not a regular file");
+        }
+      }
+    } catch (const Error& e) {
+      access->refused_ = e;
+      return -1;
+    } catch (...) {  // nothing may unwind through libhdf5's C frames
+      access->refused_ = Error(ErrorCategory::out_of_host_memory, access->path_.string(),
+                               "cannot check the target of an external link");
+      return -1;
+    }
+    return 0;
+  }
+
+  fs::path path_;
+  Id lapl_;
+  std::optional<Error> refused_;
+};
+
 // Opens `name` (a dataset, or with `any_object` a group too), naming the first missing
 // component when it does not exist.
 Id open_object(hid_t file, const fs::path& path, const std::string& name, bool any_object) {
+  LinkAccess links(path);
   const std::string full = absolute_name(name);
   if (full != "/") {
     std::size_t pos = 0;
@@ -179,7 +258,8 @@ Id open_object(hid_t file, const fs::path& path, const std::string& name, bool a
       pos = full.find('/', pos + 1);
       const std::string prefix = full.substr(0, pos);
       if (prefix.size() <= 1 || prefix.back() == '/') continue;
-      const htri_t exists = H5Lexists(file, prefix.c_str(), H5P_DEFAULT);
+      const htri_t exists = H5Lexists(file, prefix.c_str(), links.get());
+      links.rethrow();
       if (exists <= 0) {
         H5Eclear2(H5E_DEFAULT);
         std::string rule =
@@ -190,7 +270,8 @@ Id open_object(hid_t file, const fs::path& path, const std::string& name, bool a
       }
     }
   }
-  Id object(H5Oopen(file, full.c_str(), H5P_DEFAULT), H5Oclose);
+  Id object(H5Oopen(file, full.c_str(), links.get()), H5Oclose);
+  links.rethrow();
   if (!object.valid()) fail_hdf5(path, "cannot open \"" + full + "\"");
   if (!any_object && H5Iget_type(object.get()) != H5I_DATASET) {
     fail(ErrorCategory::invalid_argument, path,
@@ -254,14 +335,137 @@ bool read_attribute(hid_t object, const fs::path& path, const std::string& objec
   return true;
 }
 
+// The file that holds `object` (it differs from the one opened when an external link led
+// elsewhere).
+fs::path file_of(hid_t object, const fs::path& path) {
+  const ssize_t size = H5Fget_name(object, nullptr, 0);
+  if (size <= 0) return path;
+  std::string name(static_cast<std::size_t>(size), '\0');
+  H5Fget_name(object, name.data(), name.size() + 1);
+  return name;
+}
+
+std::uint64_t size_of_file(const fs::path& path, const fs::path& file) {
+  std::error_code ec;
+  const std::uintmax_t size = fs::file_size(file, ec);
+  if (ec) fail(ErrorCategory::io, path, "cannot get the size of " + file.string());
+  return size;
+}
+
+// Where libhdf5 looks for an external raw data file (H5D__build_file_prefix): relative names
+// after the dataset's external-file prefix, else HDF5_EXTFILE_PREFIX, else the working
+// directory; "${ORIGIN}" is the HDF5 file's directory.
+fs::path external_file_path(hid_t dataset, const fs::path& hdf5_file, const std::string& name) {
+  if (fs::path(name).is_absolute()) return name;
+  std::string prefix;
+  Id dapl(H5Dget_access_plist(dataset), H5Pclose);
+  if (dapl.valid()) {
+    const ssize_t size = H5Pget_efile_prefix(dapl.get(), nullptr, 0);
+    if (size > 0) {
+      prefix.assign(static_cast<std::size_t>(size), '\0');
+      H5Pget_efile_prefix(dapl.get(), prefix.data(), prefix.size() + 1);
+    }
+  }
+  if (prefix.empty()) {
+    if (const char* env = std::getenv("HDF5_EXTFILE_PREFIX"); env != nullptr) prefix = env;
+  }
+  if (prefix.rfind("${ORIGIN}", 0) == 0) {
+    prefix = hdf5_file.parent_path().string() + prefix.substr(9);
+  }
+  return prefix.empty() ? fs::path(name) : fs::path(prefix) / name;
+}
+
+// Compares what the dataset claims with the storage the file has for it, and checks the
+// external files it would read. Returns the bytes of the buffer libhdf5 decodes a filtered
+// chunk into while it reads (0 when there is none).
+std::uint64_t check_storage(hid_t dataset, const fs::path& path, const std::string& what,
+                            const io_detail::Claim& claim, std::uint64_t type_size) {
+  Id dcpl(H5Dget_create_plist(dataset), H5Pclose);
+  if (!dcpl.valid()) fail_hdf5(path, "cannot get the storage layout of " + what);
+  const fs::path file = file_of(dataset, path);
+  const int externals = H5Pget_external_count(dcpl.get());
+  if (externals > 0) {
+    std::uint64_t capacity = 0;
+    for (int i = 0; i < externals; ++i) {
+      char name[4096] = {};
+      off_t offset = 0;
+      hsize_t size = 0;
+      if (H5Pget_external(dcpl.get(), static_cast<unsigned>(i), sizeof name - 1, name, &offset,
+                          &size) < 0) {
+        fail_hdf5(path, "cannot get external file " + std::to_string(i) + " of " + what);
+      }
+      const fs::path external = external_file_path(dataset, file, name);
+      io_detail::require_data_file(path, external, what + " external file");
+      const std::uint64_t bytes = size_of_file(path, external);
+      const std::uint64_t start = offset > 0 ? static_cast<std::uint64_t>(offset) : 0;
+      const std::uint64_t there = bytes > start ? bytes - start : 0;
+      capacity += size == H5F_UNLIMITED ? there : std::min<std::uint64_t>(size, there);
+    }
+    io_detail::check_claim(
+        path, claim, capacity,
+        (externals == 1 ? std::string("its external file holds ")
+                        : "its " + std::to_string(externals) + " external files hold ") +
+            std::to_string(capacity) + " bytes for " + what);
+    return 0;
+  }
+  const hsize_t stored = H5Dget_storage_size(dataset);
+  switch (H5Pget_layout(dcpl.get())) {
+    case H5D_COMPACT:
+      io_detail::check_claim(path, claim, stored,
+                             "holds " + std::to_string(stored) + " bytes for " + what);
+      return 0;
+    case H5D_CONTIGUOUS: {
+      const haddr_t at = H5Dget_offset(dataset);
+      H5Eclear2(H5E_DEFAULT);
+      if (at == HADDR_UNDEF || stored == 0) {
+        io_detail::check_claim(path, claim, 0, "stores no data for " + what + " (never written)");
+        return 0;
+      }
+      io_detail::check_claim(path, claim, stored,
+                             "holds " + std::to_string(stored) + " bytes for " + what);
+      const std::uint64_t bytes = size_of_file(path, file);
+      io_detail::check_claim(path, claim, bytes > at ? bytes - at : 0,
+                             "is " + std::to_string(bytes) + " bytes long, and " + what +
+                                 " starts at byte " + std::to_string(at));
+      return 0;
+    }
+    case H5D_CHUNKED: {
+      // Filters may compress (deflate: bounded) and chunks never written read as the fill
+      // value: either way a dataset needs storage for at least 1/kMaxDeflateRatio of its claim.
+      const std::uint64_t ratio = io_detail::kMaxDeflateRatio;
+      io_detail::check_claim(path, claim, io_detail::times_ratio(stored, ratio),
+                             "its chunks hold " + std::to_string(stored) + " bytes for " + what +
+                                 ", which decode to at most " +
+                                 std::to_string(io_detail::times_ratio(stored, ratio)) +
+                                 " bytes (" + std::to_string(ratio) + ":1)");
+      // Filtered chunks are decoded into a buffer of libhdf5's own (unfiltered ones larger than
+      // its 1 MiB chunk cache are read straight into the volume).
+      if (H5Pget_nfilters(dcpl.get()) <= 0) return 0;
+      hsize_t chunk[H5S_MAX_RANK] = {};
+      const int rank = H5Pget_chunk(dcpl.get(), H5S_MAX_RANK, chunk);
+      std::uint64_t bytes = type_size;
+      for (int i = 0; i < rank; ++i) bytes = io_detail::times_ratio(bytes, chunk[i]);
+      return bytes;
+    }
+    default:
+      fail(ErrorCategory::unsupported, path,
+           what +
+               " is a virtual dataset (mapped from other datasets); volren reads contiguous, "
+               "chunked, compact and external-file datasets");
+  }
+}
+
 template <class T>
 Volume read_samples(hid_t dataset, hid_t memory_type, const fs::path& path, Dims dims,
-                    const std::string& name) {
-  std::vector<T> data = io_detail::allocate_samples<T>(path, dims.count());
-  if (H5Dread(dataset, memory_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data.data()) < 0) {
+                    const std::string& name, std::uint64_t chunk_bytes) {
+  io_detail::Samples<T> data = io_detail::allocate_samples<T>(path, dims.count());
+  // libhdf5 decodes one chunk at a time into a buffer of its own.
+  HostMemoryReservation chunk(static_cast<std::size_t>(chunk_bytes), path.string());
+  if (H5Dread(dataset, memory_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data.begin()) < 0) {
     fail_hdf5(path, "cannot read dataset \"" + name + "\" (file truncated or corrupt?)");
   }
-  return Volume::from_vector<T>(dims, std::move(data));
+  chunk.release();
+  return data.to_volume(dims);
 }
 
 LoadedVolume read_dataset(hid_t file, const fs::path& path, const std::string& dataset_name) {
@@ -302,21 +506,27 @@ LoadedVolume read_dataset(hid_t file, const fs::path& path, const std::string& d
   const std::size_t size = H5Tget_size(type.get());
   LoadedVolume out;
   out.stored_type = type_name(type.get());
-  if (cls == H5T_FLOAT && size == 4) {
-    out.volume = read_samples<float>(dataset.get(), H5T_NATIVE_FLOAT, path, dims, name);
-  } else if (cls == H5T_INTEGER && size == 1 && H5Tget_sign(type.get()) == H5T_SGN_NONE) {
-    out.volume = read_samples<std::uint8_t>(dataset.get(), H5T_NATIVE_UINT8, path, dims, name);
-  } else if (cls == H5T_INTEGER && size == 2 && H5Tget_sign(type.get()) == H5T_SGN_NONE) {
-    out.volume = read_samples<std::uint16_t>(dataset.get(), H5T_NATIVE_UINT16, path, dims, name);
-  } else if (cls == H5T_INTEGER || cls == H5T_FLOAT) {
-    // libhdf5 converts any numeric type to native float while reading.
-    out.volume = read_samples<float>(dataset.get(), H5T_NATIVE_FLOAT, path, dims, name);
-    out.warnings.push_back(io_detail::conversion_warning(path, what, out.stored_type));
-  } else {
+  if (cls != H5T_INTEGER && cls != H5T_FLOAT) {
     fail(ErrorCategory::unsupported, path,
          what + " has type " + out.stored_type +
              "; expected numbers (float32, uint8 and uint16 are kept, other numeric types "
              "are converted to float32)");
+  }
+  const io_detail::Claim claim = io_detail::claim_of(
+      path, io_detail::dims_text(dims) + " " + out.stored_type, dims.count(), size);
+  const std::uint64_t chunk = check_storage(dataset.get(), path, what, claim, size);
+  if (cls == H5T_FLOAT && size == 4) {
+    out.volume = read_samples<float>(dataset.get(), H5T_NATIVE_FLOAT, path, dims, name, chunk);
+  } else if (cls == H5T_INTEGER && size == 1 && H5Tget_sign(type.get()) == H5T_SGN_NONE) {
+    out.volume =
+        read_samples<std::uint8_t>(dataset.get(), H5T_NATIVE_UINT8, path, dims, name, chunk);
+  } else if (cls == H5T_INTEGER && size == 2 && H5Tget_sign(type.get()) == H5T_SGN_NONE) {
+    out.volume =
+        read_samples<std::uint16_t>(dataset.get(), H5T_NATIVE_UINT16, path, dims, name, chunk);
+  } else {
+    // libhdf5 converts any numeric type to native float while reading.
+    out.volume = read_samples<float>(dataset.get(), H5T_NATIVE_FLOAT, path, dims, name, chunk);
+    out.warnings.push_back(io_detail::conversion_warning(path, what, out.stored_type));
   }
 
   std::vector<double> size_um;

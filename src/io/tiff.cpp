@@ -2,8 +2,14 @@
 // per z slice, ImageJ metadata for the z spacing) and 32-bit float RGBA images.
 //
 // libtiff reports problems through handlers that print to stderr by default. Here every file
-// is opened with per-handle handlers (libtiff >= 4.5) that collect the messages instead; the
-// errors become volren::Error, the warnings (mostly "unknown tag ignored") are dropped.
+// is opened with per-handle handlers (libtiff >= 4.5) that collect the messages instead: the
+// errors become volren::Error, the warnings LoadedVolume::warnings (except "unknown tag",
+// which every ImageJ stack with private tags would give).
+//
+// Before the volume is allocated every page's strips or tiles are compared with what they
+// must decode to (volume_sources.hpp): uncompressed ones exactly; compressed pages claiming
+// more than kMaxDeflateRatio times their stored bytes (no codec but LZMA, ZSTD and the like gets
+// there) are decoded once, a strip at a time, to see that they really hold that much.
 #include "io/atomic_file.hpp"
 #include "io/volume_sources.hpp"
 #include "volren/error.hpp"
@@ -38,6 +44,11 @@ namespace {
 
 struct Messages {
   std::string errors;
+  std::vector<std::string> warnings;
+  // libtiff replaces a StripByteCounts value too small for a single-strip uncompressed page by
+  // the page's size and then reads whatever follows the strip; it says so only in a warning.
+  std::size_t guessed_byte_counts = 0;
+  std::string guess;
 };
 
 int collect_error(TIFF*, void* user, const char* module, const char* format, va_list args) {
@@ -52,7 +63,22 @@ int collect_error(TIFF*, void* user, const char* module, const char* format, va_
   return 1;  // handled: do not call the global (printing) handler
 }
 
-int drop_warning(TIFF*, void*, const char*, const char*, va_list) { return 1; }
+int collect_warning(TIFF*, void* user, const char* module, const char* format, va_list args) {
+  char text[512];
+  std::vsnprintf(text, sizeof text, format, args);
+  auto* m = static_cast<Messages*>(user);
+  std::string w = (module != nullptr && module[0] != '\0') ? std::string(module) + ": " : "";
+  w += text;
+  if (w.find("StripByteCounts") != std::string::npos && w.find("Bogus") != std::string::npos) {
+    ++m->guessed_byte_counts;
+    m->guess = w;
+    return 1;
+  }
+  const bool unknown_tag = w.find("Unknown field with tag") != std::string::npos;
+  const bool seen = std::find(m->warnings.begin(), m->warnings.end(), w) != m->warnings.end();
+  if (!unknown_tag && !seen && m->warnings.size() < 20) m->warnings.push_back(std::move(w));
+  return 1;
+}
 
 struct TiffCloser {
   void operator()(TIFF* t) const { TIFFClose(t); }
@@ -64,7 +90,7 @@ TiffPtr open_tiff(const fs::path& path, const char* mode, Messages& messages) {
   TIFFOpenOptions* options = TIFFOpenOptionsAlloc();
   if (options == nullptr) fail(ErrorCategory::out_of_host_memory, path, "cannot open (no memory)");
   TIFFOpenOptionsSetErrorHandlerExtR(options, collect_error, &messages);
-  TIFFOpenOptionsSetWarningHandlerExtR(options, drop_warning, &messages);
+  TIFFOpenOptionsSetWarningHandlerExtR(options, collect_warning, &messages);
   TIFF* tif = TIFFOpenExt(path.string().c_str(), mode, options);
   TIFFOpenOptionsFree(options);
   return TiffPtr(tif);
@@ -197,6 +223,114 @@ void read_page(TIFF* tif, const fs::path& path, std::size_t page, const PageLayo
            "page " + std::to_string(page) + ": strip " + std::to_string(strip) + " holds " +
                std::to_string(got) + " bytes, expected " + std::to_string(want) +
                " (file truncated?)");
+    }
+  }
+}
+
+// Fails when libtiff guessed the StripByteCounts of the page just read (Messages).
+void check_guessed_byte_counts(const Messages& messages, std::size_t before, const fs::path& path,
+                               std::size_t page) {
+  if (messages.guessed_byte_counts == before) return;
+  fail(ErrorCategory::io, path,
+       "page " + std::to_string(page) + ": its StripByteCounts are too small for its rows (" +
+           messages.guess + "); the data would be read from what follows the strip");
+}
+
+// One page's strips (or tiles): their number, and the bytes each must decode to.
+struct PageStorage {
+  std::vector<std::uint64_t> need;    // decoded bytes of each strip or tile
+  std::vector<std::uint64_t> stored;  // its bytes in the file (cut at the end of the file)
+  std::uint64_t stored_total = 0;
+  std::uint64_t need_total = 0;
+};
+
+PageStorage page_storage(TIFF* tif, const fs::path& path, std::size_t page, const PageLayout& p,
+                         std::uint64_t file_bytes) {
+  PageStorage s;
+  const std::string at = "page " + std::to_string(page);
+  const std::uint64_t sample = p.sample_bytes();
+  std::uint64_t count = 0;
+  const bool tiled = TIFFIsTiled(tif) != 0;
+  if (tiled) {
+    std::uint32_t tw = 0, th = 0;
+    TIFFGetField(tif, TIFFTAG_TILEWIDTH, &tw);
+    TIFFGetField(tif, TIFFTAG_TILELENGTH, &th);
+    if (tw == 0 || th == 0) fail(ErrorCategory::io, path, at + " has a bad tile layout");
+    const std::uint64_t across = (std::uint64_t{p.width} + tw - 1) / tw;
+    const std::uint64_t down = (std::uint64_t{p.height} + th - 1) / th;
+    count = across * down;
+    s.need.assign(count, std::uint64_t{tw} * th * sample);
+  } else {
+    std::uint32_t rows = p.height;
+    TIFFGetFieldDefaulted(tif, TIFFTAG_ROWSPERSTRIP, &rows);
+    rows = std::clamp<std::uint32_t>(rows, 1, p.height);
+    count = (std::uint64_t{p.height} + rows - 1) / rows;
+    const std::uint64_t row_bytes = std::uint64_t{p.width} * sample;
+    for (std::uint64_t i = 0; i < count; ++i) {
+      const std::uint64_t r = std::min<std::uint64_t>(rows, p.height - i * rows);
+      s.need.push_back(r * row_bytes);
+    }
+  }
+  const std::uint64_t have = TIFFNumberOfStrips(tif);
+  if (have < count) {
+    fail(ErrorCategory::io, path,
+         at + " has " + std::to_string(have) + (tiled ? " tiles" : " strips") +
+             " but its size needs " + std::to_string(count));
+  }
+  std::uint64_t* offsets = nullptr;
+  std::uint64_t* counts = nullptr;
+  if (!TIFFGetField(tif, tiled ? TIFFTAG_TILEOFFSETS : TIFFTAG_STRIPOFFSETS, &offsets) ||
+      !TIFFGetField(tif, tiled ? TIFFTAG_TILEBYTECOUNTS : TIFFTAG_STRIPBYTECOUNTS, &counts) ||
+      offsets == nullptr || counts == nullptr) {
+    fail(ErrorCategory::io, path, at + " has no strip or tile offsets");
+  }
+  for (std::uint64_t i = 0; i < count; ++i) {
+    const std::uint64_t there = offsets[i] < file_bytes ? file_bytes - offsets[i] : 0;
+    const std::uint64_t stored = std::min(counts[i], there);
+    s.stored.push_back(stored);
+    s.stored_total += stored;
+    s.need_total += s.need[i];
+  }
+  return s;
+}
+
+// Compares a page's claim with its strips or tiles (see the top of the file); `claim` is the
+// whole stack's, named in the error.
+void check_page_storage(TIFF* tif, const fs::path& path, std::size_t page, const PageStorage& s,
+                        const io_detail::Claim& claim, Messages& messages) {
+  std::uint16_t compression = COMPRESSION_NONE;
+  TIFFGetFieldDefaulted(tif, TIFFTAG_COMPRESSION, &compression);
+  const std::string unit = TIFFIsTiled(tif) ? "tile " : "strip ";
+  const std::string at = "page " + std::to_string(page) + " ";
+  if (compression == COMPRESSION_NONE) {
+    for (std::size_t i = 0; i < s.need.size(); ++i) {
+      if (s.stored[i] < s.need[i]) {
+        io_detail::fail_claim(path, claim,
+                              at + unit + std::to_string(i) + " holds " +
+                                  std::to_string(s.stored[i]) + " of the " +
+                                  std::to_string(s.need[i]) + " bytes it must hold");
+      }
+    }
+    return;
+  }
+  if (s.need_total <= io_detail::times_ratio(s.stored_total, io_detail::kMaxDeflateRatio)) return;
+  // Decode every strip once into one strip's worth of memory, keeping nothing.
+  const std::uint64_t largest = *std::max_element(s.need.begin(), s.need.end());
+  HostMemoryReservation scratch_bytes(static_cast<std::size_t>(largest), path.string());
+  std::unique_ptr<unsigned char[]> scratch(new (std::nothrow) unsigned char[largest]);
+  if (!scratch) io_detail::throw_allocation_failure(path, static_cast<std::size_t>(largest));
+  for (std::size_t i = 0; i < s.need.size(); ++i) {
+    const auto want = static_cast<tmsize_t>(s.need[i]);
+    const tmsize_t got =
+        TIFFIsTiled(tif)
+            ? TIFFReadEncodedTile(tif, static_cast<std::uint32_t>(i), scratch.get(), want)
+            : TIFFReadEncodedStrip(tif, static_cast<std::uint32_t>(i), scratch.get(), want);
+    if (got < want) {
+      io_detail::fail_claim(path, claim,
+                            at + "holds " + std::to_string(s.stored_total) +
+                                " compressed bytes, and its " + unit + std::to_string(i) +
+                                " decodes to " + std::to_string(got < 0 ? 0 : got) + " of " +
+                                std::to_string(s.need[i]) + " bytes (" + reason(messages) + ")");
     }
   }
 }
@@ -355,48 +489,69 @@ LoadedVolume read_tiff_stack(const fs::path& path) {
   const bool keep = (first.format == SAMPLEFORMAT_UINT && (first.bits == 8 || first.bits == 16)) ||
                     (first.format == SAMPLEFORMAT_IEEEFP && first.bits == 32);
 
-  std::vector<std::uint8_t> data8;
-  std::vector<std::uint16_t> data16;
-  std::vector<float> data32;
-  std::vector<unsigned char> scratch;
+  // Every page's layout and storage before anything is allocated for the samples.
+  std::error_code ec;
+  const std::uint64_t file_bytes = fs::file_size(path, ec);
+  if (ec) fail(ErrorCategory::io, path, "cannot get its size (" + ec.message() + ")");
+  const io_detail::Claim claim = io_detail::claim_of(
+      path, io_detail::dims_text(dims) + " " + out.stored_type, dims.count(), first.sample_bytes());
+  const auto read_directory = [&](std::size_t page) {
+    const std::size_t guesses_before = messages.guessed_byte_counts;
+    if (page > 0 && !TIFFReadDirectory(tif.get())) {
+      fail(ErrorCategory::io, path,
+           "cannot read page " + std::to_string(page) + " (" + reason(messages) + ")");
+    }
+    // Page 0 was read before (TIFFSetDirectory above).
+    check_guessed_byte_counts(messages, page == 0 ? 0 : guesses_before, path, page);
+    const PageLayout p = page_layout(tif.get(), path, page);
+    if (!(p == first)) {
+      fail(ErrorCategory::invalid_argument, path,
+           "page " + std::to_string(page) + " is " + std::to_string(p.width) + "x" +
+               std::to_string(p.height) + " " + type_name(p.format, p.bits) + " but page 0 is " +
+               std::to_string(first.width) + "x" + std::to_string(first.height) + " " +
+               type_name(first.format, first.bits) + "; all pages of a stack must match");
+    }
+  };
+  for (std::size_t page = 0; page < pages; ++page) {
+    read_directory(page);
+    const PageStorage storage = page_storage(tif.get(), path, page, first, file_bytes);
+    check_page_storage(tif.get(), path, page, storage, claim, messages);
+  }
+  if (!TIFFSetDirectory(tif.get(), 0)) {
+    fail(ErrorCategory::io, path, "cannot re-read page 0 (" + reason(messages) + ")");
+  }
+
+  io_detail::Samples<std::uint8_t> data8;
+  io_detail::Samples<std::uint16_t> data16;
+  io_detail::Samples<float> data32;
+  io_detail::Samples<unsigned char> scratch;
   unsigned char* base = nullptr;
   if (first.bits == 8 && keep) {
     data8 = io_detail::allocate_samples<std::uint8_t>(path, dims.count());
-    base = data8.data();
+    base = data8.begin();
   } else if (first.bits == 16 && keep) {
     data16 = io_detail::allocate_samples<std::uint16_t>(path, dims.count());
-    base = reinterpret_cast<unsigned char*>(data16.data());
+    base = reinterpret_cast<unsigned char*>(data16.begin());
   } else {
     data32 = io_detail::allocate_samples<float>(path, dims.count());
-    base = reinterpret_cast<unsigned char*>(data32.data());
-    if (!keep)
+    base = reinterpret_cast<unsigned char*>(data32.begin());
+    if (!keep) {
       scratch =
           io_detail::allocate_samples<unsigned char>(path, page_samples * first.sample_bytes());
+    }
   }
 
   for (std::size_t page = 0; page < pages; ++page) {
-    if (page > 0) {
-      if (!TIFFReadDirectory(tif.get())) {
-        fail(ErrorCategory::io, path,
-             "cannot read page " + std::to_string(page) + " (" + reason(messages) + ")");
-      }
-      const PageLayout p = page_layout(tif.get(), path, page);
-      if (!(p == first)) {
-        fail(ErrorCategory::invalid_argument, path,
-             "page " + std::to_string(page) + " is " + std::to_string(p.width) + "x" +
-                 std::to_string(p.height) + " " + type_name(p.format, p.bits) + " but page 0 is " +
-                 std::to_string(first.width) + "x" + std::to_string(first.height) + " " +
-                 type_name(first.format, first.bits) + "; all pages of a stack must match");
-      }
-    }
+    if (page > 0) read_directory(page);
     if (keep) {
       read_page(tif.get(), path, page, first, base + page * page_samples * first.sample_bytes(),
                 messages);
     } else {
-      read_page(tif.get(), path, page, first, scratch.data(), messages);
-      convert_to_float(first, scratch.data(), page_samples, data32.data() + page * page_samples);
+      read_page(tif.get(), path, page, first, scratch.begin(), messages);
+      convert_to_float(first, scratch.begin(), page_samples, data32.begin() + page * page_samples);
     }
   }
+  scratch = {};
 
   // Spacing: the first page's resolution tags and ImageJ's z spacing, in µm for inch/cm units.
   if (!TIFFSetDirectory(tif.get(), 0)) {
@@ -422,14 +577,16 @@ LoadedVolume read_tiff_stack(const fs::path& path) {
                                           sy, sz, out.warnings);
 
   if (keep && first.bits == 8) {
-    out.volume = Volume::from_vector<std::uint8_t>(dims, std::move(data8));
+    out.volume = data8.to_volume(dims);
   } else if (keep && first.bits == 16) {
-    out.volume = Volume::from_vector<std::uint16_t>(dims, std::move(data16));
+    out.volume = data16.to_volume(dims);
   } else {
-    out.volume = Volume::from_vector<float>(dims, std::move(data32));
+    out.volume = data32.to_volume(dims);
     if (!keep)
       out.warnings.push_back(io_detail::conversion_warning(path, "the stack", out.stored_type));
   }
+  for (const std::string& w : messages.warnings)
+    out.warnings.push_back(path.string() + ": libtiff: " + w);
   return out;
 }
 

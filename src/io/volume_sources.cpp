@@ -63,6 +63,65 @@ void throw_allocation_failure(const fs::path& file, std::size_t bytes) {
               "cannot allocate " + std::to_string(bytes) + " bytes for its samples");
 }
 
+std::string size_text(std::uint64_t bytes) {
+  if (bytes < 1024) return std::to_string(bytes) + " bytes";
+  const char* units[] = {"KiB", "MiB", "GiB", "TiB", "PiB", "EiB"};
+  double value = static_cast<double>(bytes);
+  int unit = -1;
+  while (value >= 1024.0 && unit < 5) {
+    value /= 1024.0;
+    ++unit;
+  }
+  std::ostringstream s;
+  s.setf(std::ios::fixed);
+  s.precision(1);
+  s << value << ' ' << units[unit] << " (" << bytes << " bytes)";
+  return s.str();
+}
+
+Claim claim_of(const fs::path& file, std::string what, std::uint64_t count,
+               std::uint64_t sample_bytes) {
+  if (sample_bytes != 0 && count > std::numeric_limits<std::uint64_t>::max() / sample_bytes) {
+    throw Error(ErrorCategory::io, file.string(),
+                "claims " + what + ", more bytes than 64 bits can count");
+  }
+  return {std::move(what), count * sample_bytes};
+}
+
+void fail_claim(const fs::path& file, const Claim& claim, const std::string& holds) {
+  throw Error(ErrorCategory::io, file.string(),
+              "claims " + claim.what + ", " + size_text(claim.bytes) + ", but " + holds +
+                  " (truncated or corrupt)");
+}
+
+void check_claim(const fs::path& file, const Claim& claim, std::uint64_t capacity,
+                 const std::string& holds) {
+  if (claim.bytes > capacity) fail_claim(file, claim, holds);
+}
+
+std::uint64_t times_ratio(std::uint64_t stored, std::uint64_t ratio) {
+  const std::uint64_t max = std::numeric_limits<std::uint64_t>::max();
+  return ratio != 0 && stored > max / ratio ? max : stored * ratio;
+}
+
+std::string compressed_holds(std::uint64_t stored, const std::string& codec, std::uint64_t ratio) {
+  return "holds " + std::to_string(stored) + " bytes of " + codec +
+         " data, which expand to at most " + std::to_string(times_ratio(stored, ratio)) +
+         " bytes (" + std::to_string(ratio) + ":1)";
+}
+
+void require_data_file(const fs::path& file, const fs::path& path, const std::string& role) {
+  std::error_code ec;
+  const fs::file_status status = fs::status(path, ec);
+  if (ec || !fs::exists(status)) {
+    throw Error(ErrorCategory::io, file.string(), role + " " + path.string() + " does not exist");
+  }
+  if (!fs::is_regular_file(status)) {
+    throw Error(ErrorCategory::io, file.string(),
+                role + " " + path.string() + " is not a regular file");
+  }
+}
+
 Vec3 usable_spacing(const fs::path& file, const std::string& source, double x, double y, double z,
                     std::vector<std::string>& warnings) {
   const auto ok = [](double v) {

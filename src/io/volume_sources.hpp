@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cstddef>
+#include <cstdint>
 #include <filesystem>
 #include <new>
 #include <nlohmann/json_fwd.hpp>
@@ -74,18 +75,84 @@ Dims checked_dims(const std::filesystem::path& file, std::size_t nx, std::size_t
 /// Error(out_of_host_memory) naming `file` and the size.
 [[noreturn]] void throw_allocation_failure(const std::filesystem::path& file, std::size_t bytes);
 
-/// A vector of `count` values, turning an allocation failure into Error(out_of_host_memory)
-/// naming `file` (sizes come from file headers, which may be corrupt).
+/// Samples being read from `file`: the vector and its bytes, counted against the host-memory
+/// limit from allocation until a Volume takes them over (to_volume), so that the buffers a
+/// reader needs meanwhile (the library's own copy, a page before conversion) are checked with
+/// these bytes held.
 template <class T>
-std::vector<T> allocate_samples(const std::filesystem::path& file, std::size_t count) {
-  check_host_allocation(count, sizeof(T), file.string());  // volren/limits.hpp
+struct Samples {
+  std::vector<T> data;
+  HostMemoryReservation counted;
+
+  T* begin() { return data.data(); }
+  Volume to_volume(Dims dims) {
+    Volume v = Volume::from_vector<T>(dims, std::move(data));
+    counted.release();  // the volume counts them now
+    return v;
+  }
+};
+
+/// `count` samples for `file`, checked and counted (Samples); an allocation failure becomes
+/// Error(out_of_host_memory) naming `file` (sizes come from file headers, which may be corrupt).
+template <class T>
+Samples<T> allocate_samples(const std::filesystem::path& file, std::size_t count) {
+  HostMemoryReservation counted(count, sizeof(T), file.string());  // volren/limits.hpp
   try {
-    return std::vector<T>(count);
+    return Samples<T>{std::vector<T>(count), std::move(counted)};
   } catch (const std::bad_alloc&) {
   } catch (const std::length_error&) {
   }
   throw_allocation_failure(file, count * sizeof(T));
 }
+
+// ---- sizes a file claims ------------------------------------------------------------------
+//
+// A header states how much data follows; before anything is allocated for it the readers
+// compare that with what the file can hold: exactly the stored bytes for uncompressed data,
+// and for deflate (zlib, gzip) data at most kMaxDeflateRatio times the compressed bytes. A
+// corrupt or hostile header thus fails at once with the two numbers instead of allocating
+// what it claims.
+
+/// deflate's format bounds its expansion: a 258-byte match costs at least one bit of literal/
+/// length code plus one of distance code, and the block headers more, which gives at most about
+/// 1032:1 (zlib's own figure). 1100:1 leaves room for the stream headers of tiny inputs.
+inline constexpr std::uint64_t kMaxDeflateRatio = 1100;
+
+/// "96 bytes", "1.5 MiB (1572864 bytes)", "238.4 GiB (256000000000 bytes)".
+std::string size_text(std::uint64_t bytes);
+
+/// What a header claims: `what` as "4000x4000x4000 float32", and its bytes.
+struct Claim {
+  std::string what;
+  std::uint64_t bytes = 0;
+};
+
+/// The claim of `count` samples of `sample_bytes` bytes described by `what`; throws
+/// Error(io) naming `file` when the product overflows 64 bits.
+Claim claim_of(const std::filesystem::path& file, std::string what, std::uint64_t count,
+               std::uint64_t sample_bytes);
+
+/// Throws Error(io, file, "claims <what>, <size>, but <holds> (truncated or corrupt)").
+[[noreturn]] void fail_claim(const std::filesystem::path& file, const Claim& claim,
+                             const std::string& holds);
+
+/// Throws that error (fail_claim) when claim.bytes > capacity;
+/// `holds` says where the capacity comes from ("holds 96 bytes of data after its header").
+void check_claim(const std::filesystem::path& file, const Claim& claim, std::uint64_t capacity,
+                 const std::string& holds);
+
+/// `stored` * ratio without overflow (saturating at UINT64_MAX).
+std::uint64_t times_ratio(std::uint64_t stored, std::uint64_t ratio);
+
+/// The text check_claim's `holds` gets for compressed data: "holds 96 bytes of gzip data,
+/// which expand to at most 105600 bytes (1100:1)".
+std::string compressed_holds(std::uint64_t stored, const std::string& codec, std::uint64_t ratio);
+
+/// Throws Error(io) naming `what` (the reader's file) unless `path` is a regular file: every
+/// file a reader lets a library open is checked, since opening a FIFO blocks, a device can
+/// stream forever and "-" means standard input to some of the libraries.
+void require_data_file(const std::filesystem::path& file, const std::filesystem::path& path,
+                       const std::string& role);
 
 /// Spacing check shared by the readers: each of x, y, z finite and > 0, else {1, 1, 1} and a
 /// warning naming `file` and where the values came from.

@@ -84,7 +84,7 @@ void check_host_allocation(std::size_t bytes, const std::string& argument) {
   const std::size_t in_use = host_bytes_in_use();
   if (bytes <= limit && in_use <= limit - bytes) return;
   std::string rule = "needs " + bytes_text(bytes);
-  if (in_use > 0) rule += " with " + bytes_text(in_use) + " already held by volumes";
+  if (in_use > 0) rule += " with " + bytes_text(in_use) + " already held by volumes and buffers";
   rule += ", more than the host memory limit of " + bytes_text(limit) +
           " (raise it with --max-memory, VOLREN_MAX_MEMORY or set_max_host_bytes)";
   throw Error(ErrorCategory::out_of_host_memory, argument, rule);
@@ -98,6 +98,40 @@ void check_host_allocation(std::size_t count, std::size_t element_size,
                     " bytes overflow size_t");
   }
   check_host_allocation(count * element_size, argument);
+}
+
+HostMemoryReservation::HostMemoryReservation(std::size_t bytes, const std::string& argument) {
+  check_host_allocation(bytes, argument);
+  detail::add_host_bytes(bytes);
+  bytes_ = bytes;
+}
+
+HostMemoryReservation::HostMemoryReservation(std::size_t count, std::size_t element_size,
+                                             const std::string& argument) {
+  check_host_allocation(count, element_size, argument);
+  bytes_ = count * element_size;
+  detail::add_host_bytes(bytes_);
+}
+
+HostMemoryReservation::~HostMemoryReservation() { release(); }
+
+HostMemoryReservation::HostMemoryReservation(HostMemoryReservation&& other) noexcept
+    : bytes_(other.bytes_) {
+  other.bytes_ = 0;
+}
+
+HostMemoryReservation& HostMemoryReservation::operator=(HostMemoryReservation&& other) noexcept {
+  if (this != &other) {
+    release();
+    bytes_ = other.bytes_;
+    other.bytes_ = 0;
+  }
+  return *this;
+}
+
+void HostMemoryReservation::release() noexcept {
+  detail::remove_host_bytes(bytes_);
+  bytes_ = 0;
 }
 
 std::size_t parse_byte_size(const std::string& text, const std::string& argument) {
