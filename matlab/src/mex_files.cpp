@@ -14,6 +14,7 @@
 #include "mex_state.hpp"
 #include "volren/formats.hpp"
 #include "volren/image.hpp"
+#include "volren/limits.hpp"
 #include "volren/math.hpp"
 #include "volren/movie.hpp"
 #include "volren/volume.hpp"
@@ -36,6 +37,8 @@ void cmd_h5read(const Call& c) {
   volren::LoadedVolume lv = volren::read_hdf5(text(c.at(0, "filename"), "filename"),
                                               text(c.at(1, "datasetname"), "datasetname"));
   for (const std::string& w : lv.warnings) state().warnings.push_back({"hdf5_conversion", w});
+  // The array is a copy: it and the volume exist together until this returns.
+  volren::check_host_allocation(lv.volume.bytes(), "filename");
   c.plhs[0] = array_from_volume(lv.volume);
 }
 

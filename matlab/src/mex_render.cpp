@@ -249,9 +249,14 @@ void cmd_render(const Call& c) {
     invalid("StereoOutput", "must be anaglyph or sideBySide, got " + stereo);
   }
 
-  // The whole output is allocated after the first frame: refuse an absurd sequence up front.
-  volren::check_host_allocation(static_cast<std::size_t>(width) * height * (x_offset != 0 ? 2 : 1),
-                                frames * 4 * sizeof(float), "frames");
+  // The output arrays (allocated after the first frame) are MATLAB's once this returns, but
+  // while the frames render they exist next to the renderer's image: counted from the start, so
+  // the image's own check sees them and an absurd sequence is refused up front.
+  const std::size_t pixels =
+      static_cast<std::size_t>(width) * static_cast<std::size_t>(height) *
+      (x_offset != 0 && stereo_options.mode == volren::StereoMode::side_by_side ? 2 : 1);
+  const volren::HostMemoryReservation outputs(pixels * frames,
+                                              (c.nlhs >= 2 ? 4 : 3) * sizeof(float), "frames");
   mxArray* rgb = nullptr;
   mxArray* alpha = nullptr;
   volren::Image image;

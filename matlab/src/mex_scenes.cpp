@@ -15,6 +15,7 @@
 #include "volren/error.hpp"
 #include "volren/frames.hpp"
 #include "volren/image_ops.hpp"
+#include "volren/limits.hpp"
 #include "volren/renderer.hpp"
 #include "volren/scene.hpp"
 
@@ -50,6 +51,8 @@ Renderer scene_renderer(const SceneFile& file, const mxArray* opts) {
 void frames_to_arrays(const std::vector<Image>& frames, mxArray*& rgb, mxArray*& alpha) {
   const std::size_t n = frames.size();
   const std::size_t h = n ? frames[0].height : 0, w = n ? frames[0].width : 0;
+  // The frames and their copies in the arrays exist together until this returns.
+  check_host_allocation(n * h * w, 2 * 4 * sizeof(float), "frames");
   const mwSize rgb_dims[4] = {mw(h), mw(w), 3, mw(n)};
   const mwSize alpha_dims[3] = {mw(h), mw(w), mw(n)};
   rgb = numeric_array(rgb_dims, mxSINGLE_CLASS);
@@ -127,6 +130,8 @@ void cmd_render_scene(const Call& c) {
   renderer.set_warning_handler([](const Warning& w) { state().warnings.push_back(w); });
   const Image image = render_frame(renderer, file.scene(), 0);
   const std::size_t h = image.height, w = image.width;
+  // The image and its copy in the array exist together until this returns.
+  check_host_allocation(h * w, 2 * 4 * sizeof(float), "frames");
   const mwSize dims[3] = {mw(h), mw(w), 4};
   mxArray* out = numeric_array(dims, mxSINGLE_CLASS);
   float* o = static_cast<float*>(mxGetData(out));
