@@ -3,7 +3,8 @@
 // and VOLREN_FUZZ_EXTENSION the file name extension it expects (fuzz/CMakeLists.txt makes
 // one target per reader with volren_fuzz_reader()).
 //
-// Invariants on success: fuzz::check_loaded_volume (fuzz_support.hpp).
+// Invariants: fuzz::ReadWatch around the call (bounded heap, nothing printed) and on success
+// fuzz::check_loaded_volume (fuzz_support.hpp).
 #include <cstdint>
 #include <optional>
 
@@ -19,11 +20,14 @@ extern "C" int LLVMFuzzerInitialize(int*, char***) {
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const auto path = volren::fuzz::write_file("input" VOLREN_FUZZ_EXTENSION, data, size);
   std::optional<volren::LoadedVolume> loaded;
+  volren::fuzz::ReadWatch watch(size);
   try {
     loaded = volren::VOLREN_FUZZ_READER(path);
   } catch (const volren::Error&) {
+    watch.finish(nullptr);
     return 0;
   }
+  watch.finish(&*loaded);
   volren::fuzz::check_loaded_volume(*loaded);
   return 0;
 }

@@ -1,18 +1,31 @@
 // Writes the seed corpora of the file-format fuzz targets (fuzz/corpus/{hdf5,tiff,nrrd,nifti})
 // with volren's own writers, plus hand-made variants the writers do not produce (other sample
-// types, ASCII encoding, scaled NIfTI). Built with the fuzz targets; run as
+// types, ASCII encoding, scaled NIfTI) and, for each format, files whose headers claim far
+// more data than they hold ("claims_*": the readers must refuse them before allocating, which
+// the targets' heap bound checks) or name special files for their data. Built with the fuzz
+// targets; run as
 //   build-fuzz/fuzz/make_seeds fuzz/corpus
 // The seeds are small on purpose: libFuzzer mutates them byte by byte.
 #include <cstdint>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
+#include <limits>
 #include <string>
 #include <vector>
 
 #include "volren/formats.hpp"
 #include "volren/volume.hpp"
+
+#if VOLREN_HAVE_HDF5
+#include <hdf5.h>
+#endif
+#if VOLREN_HAVE_TIFF
+#include <tiffio.h>
+#endif
 
 namespace fs = std::filesystem;
 
@@ -21,6 +34,23 @@ namespace {
 void write_bytes(const fs::path& p, const std::string& bytes) {
   std::ofstream out(p, std::ios::binary | std::ios::trunc);
   out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+}
+
+std::string read_bytes(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+}
+
+// `p` with the first `from` replaced by `to`.
+void patch(const fs::path& p, const std::string& from, const std::string& to) {
+  std::string bytes = read_bytes(p);
+  const std::size_t at = bytes.find(from);
+  if (at == std::string::npos) {
+    std::fprintf(stderr, "make_seeds: %s lacks the text to patch\n", p.string().c_str());
+    std::exit(1);
+  }
+  bytes.replace(at, from.size(), to);
+  write_bytes(p, bytes);
 }
 
 template <class T>
@@ -72,6 +102,41 @@ int main(int argc, char** argv) {
     volren::write_hdf5(d / "two_groups",
                        std::vector<volren::Hdf5Dataset>{{"/anatomy/average_brain", f32, spacing},
                                                         {"/expression/3A10", u16, {}}});
+#if VOLREN_HAVE_HDF5
+    // One gzip chunk written, then the extent made 256 times larger: the chunks hold ~100 bytes
+    // of a dataset claiming 1 MiB. And a contiguous dataset that was never written.
+    {
+      const hsize_t dims[3] = {1, 64, 64}, max[3] = {H5S_UNLIMITED, 64, 64};
+      const hid_t f = H5Fcreate((d / "claims_sparse_chunks").string().c_str(), H5F_ACC_TRUNC,
+                                H5P_DEFAULT, H5P_DEFAULT);
+      const hid_t space = H5Screate_simple(3, dims, max);
+      const hid_t dcpl = H5Pcreate(H5P_DATASET_CREATE);
+      H5Pset_chunk(dcpl, 3, dims);
+      H5Pset_deflate(dcpl, 9);
+      const hid_t ds = H5Dcreate2(f, "/v", H5T_STD_U8LE, space, H5P_DEFAULT, dcpl, H5P_DEFAULT);
+      std::vector<std::uint8_t> zeros(64 * 64, 0);
+      H5Dwrite(ds, H5T_NATIVE_UINT8, H5S_ALL, H5S_ALL, H5P_DEFAULT, zeros.data());
+      const hsize_t bigger[3] = {256, 64, 64};
+      H5Dset_extent(ds, bigger);
+      H5Dclose(ds);
+      H5Pclose(dcpl);
+      H5Sclose(space);
+      H5Fclose(f);
+    }
+    {
+      const hsize_t dims[3] = {64, 64, 64};
+      const hid_t f = H5Fcreate((d / "claims_unwritten").string().c_str(), H5F_ACC_TRUNC,
+                                H5P_DEFAULT, H5P_DEFAULT);
+      const hid_t space = H5Screate_simple(3, dims, nullptr);
+      const hid_t dcpl = H5Pcreate(H5P_DATASET_CREATE);
+      H5Pset_alloc_time(dcpl, H5D_ALLOC_TIME_LATE);
+      const hid_t ds = H5Dcreate2(f, "/v", H5T_IEEE_F32LE, space, H5P_DEFAULT, dcpl, H5P_DEFAULT);
+      H5Dclose(ds);
+      H5Pclose(dcpl);
+      H5Sclose(space);
+      H5Fclose(f);
+    }
+#endif
   }
   if (volren::have_tiff()) {
     const fs::path d = root / "tiff";
@@ -79,6 +144,44 @@ int main(int argc, char** argv) {
     volren::write_tiff_stack(d / "u8_spacing", u8, &spacing);
     volren::write_tiff_stack(d / "u16", u16);
     volren::write_tiff_stack(d / "f32", f32);
+#if VOLREN_HAVE_TIFF
+    const auto page = [](TIFF* t, std::uint32_t w, std::uint32_t h, std::uint16_t compression) {
+      TIFFSetField(t, TIFFTAG_IMAGEWIDTH, w);
+      TIFFSetField(t, TIFFTAG_IMAGELENGTH, h);
+      TIFFSetField(t, TIFFTAG_BITSPERSAMPLE, static_cast<std::uint16_t>(8));
+      TIFFSetField(t, TIFFTAG_SAMPLESPERPIXEL, static_cast<std::uint16_t>(1));
+      TIFFSetField(t, TIFFTAG_PHOTOMETRIC, static_cast<std::uint16_t>(PHOTOMETRIC_MINISBLACK));
+      TIFFSetField(t, TIFFTAG_COMPRESSION, compression);
+      TIFFSetField(t, TIFFTAG_ROWSPERSTRIP, h);
+    };
+    // A 4000 x 4000 deflate page whose strip is 8 bytes of a deflate stream.
+    if (TIFF* t = TIFFOpen((d / "claims_deflate_page").string().c_str(), "w")) {
+      page(t, 4000, 4000, COMPRESSION_ADOBE_DEFLATE);
+      char strip[] = "\x78\x9c\x63\x60\x00\x00\x00\x02";
+      TIFFWriteRawStrip(t, 0, strip, 8);
+      TIFFWriteDirectory(t);
+      TIFFClose(t);
+    }
+    // An uncompressed 4000 x 4000 page with an 8-byte strip, and two 16 x 16 pages whose
+    // first strip is 64 bytes long (libtiff would read the page from what follows).
+    if (TIFF* t = TIFFOpen((d / "claims_raw_page").string().c_str(), "w")) {
+      page(t, 4000, 4000, COMPRESSION_NONE);
+      char strip[8] = {1, 2, 3, 4, 5, 6, 7, 8};
+      TIFFWriteRawStrip(t, 0, strip, 8);
+      TIFFWriteDirectory(t);
+      TIFFClose(t);
+    }
+    if (TIFF* t = TIFFOpen((d / "claims_short_strip").string().c_str(), "w")) {
+      std::string bytes(256, '\x11');
+      page(t, 16, 16, COMPRESSION_NONE);
+      TIFFWriteRawStrip(t, 0, bytes.data(), 64);
+      TIFFWriteDirectory(t);
+      page(t, 16, 16, COMPRESSION_NONE);
+      TIFFWriteRawStrip(t, 0, bytes.data(), 256);
+      TIFFWriteDirectory(t);
+      TIFFClose(t);
+    }
+#endif
   }
   if (volren::have_nrrd()) {
     const fs::path d = root / "nrrd";
@@ -93,6 +196,25 @@ int main(int argc, char** argv) {
                 std::string("NRRD0004\ntype: double\ndimension: 2\nsizes: 1 1\nendian: big\n"
                             "encoding: raw\n\n") +
                     std::string("\x3f\xf0\0\0\0\0\0\0", 8));
+    write_bytes(d / "claims_raw",
+                "NRRD0004\ntype: float\ndimension: 3\nsizes: 4000 4000 4000\nendian: little\n"
+                "encoding: raw\n\n1234");
+    // 64 x 64 x 4 zeros in gzip, the header then claiming 4096 slices (16 MiB).
+    volren::write_nrrd(d / "claims_gzip",
+                       volren::Volume::zeros({64, 64, 4}, volren::SampleType::uint8), nullptr,
+                       true);
+    patch(d / "claims_gzip", "sizes: 64 64 4\n", "sizes: 64 64 4096\n");
+    write_bytes(d / "claims_ascii",
+                "NRRD0004\ntype: short\ndimension: 3\nsizes: 100 100 100\nencoding: ascii\n\n1 2 "
+                "3 4\n");
+    write_bytes(d / "raw_bytes_after_data",
+                "NRRD0004\ntype: uchar\ndimension: 1\nsizes: 4\nencoding: raw\n\nabcdefgh");
+    // Detached headers naming a device and standard input: refused, not read.
+    write_bytes(d / "detached_dev_zero",
+                "NRRD0004\ntype: uchar\ndimension: 1\nsizes: 1048576\nencoding: raw\n"
+                "data file: /dev/zero\n");
+    write_bytes(d / "detached_stdin",
+                "NRRD0004\ntype: uchar\ndimension: 1\nsizes: 16\nencoding: raw\ndata file: -\n");
   }
   if (volren::have_nifti()) {
     const fs::path d = root / "nifti";
@@ -113,6 +235,18 @@ int main(int argc, char** argv) {
       std::memcpy(&f32_data[4 * i], &v, 4);
     }
     write_bytes(d / "f32", nifti1(16, 32, dims, f32_data, 1.0f, 0.0f, 0));
+    // 256^3 uint8 claimed, 24 bytes there; dims and offsets libnifti2 would repair.
+    const std::int16_t huge[3] = {256, 256, 256};
+    write_bytes(d / "claims_data", nifti1(2, 8, huge, u8_data, 0.0f, 0.0f, 2));
+    std::string bad_dims = nifti1(2, 8, dims, u8_data, 0.0f, 0.0f, 2);
+    bad_dims[42] = static_cast<char>(0xfd);  // dim[1] = -3 (little-endian int16)
+    bad_dims[43] = static_cast<char>(0xff);
+    write_bytes(d / "bad_dim", bad_dims);
+    std::string bad_offset = nifti1(2, 8, dims, u8_data, 0.0f, 0.0f, 2);
+    const float nan = std::numeric_limits<float>::quiet_NaN();
+    std::memcpy(&bad_offset[108], &nan, 4);  // vox_offset NaN
+    std::memcpy(&bad_offset[80], &nan, 4);   // pixdim[1] NaN
+    write_bytes(d / "bad_offset_and_pixdim", bad_offset);
   }
   return 0;
 }
