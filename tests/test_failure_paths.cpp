@@ -11,12 +11,14 @@
 #include <unistd.h>
 
 #include <algorithm>
-#include <chrono>
 #include <csignal>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
 #include <functional>
+#include <iterator>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -348,7 +350,7 @@ struct Interrupted {
 // Starts `volren render SCENE -o OUT`, waits until `started(dir)` is true, sends `signal` and
 // waits for the process.
 Interrupted interrupt_cli(const ScratchDir& dir, const fs::path& scene, const fs::path& out,
-                          const std::function<bool()>& started, int signal = SIGINT) {
+                          const std::function<bool(pid_t)>& started, int signal = SIGINT) {
   const fs::path err = dir / "stderr.log";
   const pid_t pid = fork();
   if (pid == 0) {
@@ -367,7 +369,7 @@ Interrupted interrupt_cli(const ScratchDir& dir, const fs::path& scene, const fs
       r.err = "exited before it could be interrupted: " + ScratchDir::read(err);
       return r;
     }
-    if (started()) {
+    if (started(pid)) {
       kill(pid, signal);
       sent = true;
     } else {
@@ -382,6 +384,27 @@ Interrupted interrupt_cli(const ScratchDir& dir, const fs::path& scene, const fs
   r.err = ScratchDir::read(err);
   fs::remove(err);
   return r;
+}
+
+Interrupted interrupt_cli(const ScratchDir& dir, const fs::path& scene, const fs::path& out,
+                          const std::function<bool()>& started, int signal = SIGINT) {
+  return interrupt_cli(dir, scene, out, [&](pid_t) { return started(); }, signal);
+}
+
+/// CPU seconds (user + system) a running child has used, from /proc/PID/stat; 0 when unknown.
+double cpu_seconds(pid_t pid) {
+  std::ifstream in("/proc/" + std::to_string(pid) + "/stat");
+  std::string stat((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::size_t close = stat.rfind(')');  // the command name may hold spaces
+  if (close == std::string::npos) return 0;
+  std::istringstream fields(stat.substr(close + 2));
+  std::string field;
+  unsigned long long utime = 0, stime = 0;
+  for (int i = 3; i <= 15 && fields >> field; ++i) {  // fields 14 and 15: utime, stime
+    if (i == 14) utime = std::stoull(field);
+    if (i == 15) stime = std::stoull(field);
+  }
+  return static_cast<double>(utime + stime) / static_cast<double>(sysconf(_SC_CLK_TCK));
 }
 
 bool complete_png(const std::string& bytes) {
@@ -488,11 +511,10 @@ TEST(CliInterrupt, SequenceNormalizedMovieKeepsTheFramesRenderedWithStatus143) {
   const fs::path scene = dir.write("movie.json", slow_movie_scene(R"({"normalize": "sequence"})"));
   const fs::path pattern = dir / "f_%04d.png";
   // Nothing is written before the interrupt; give it time for a few frames (a frame takes
-  // milliseconds).
-  const auto start = std::chrono::steady_clock::now();
+  // milliseconds): one second of its own CPU time, so that a loaded machine cannot interrupt it
+  // before its first frame.
   const Interrupted r = interrupt_cli(
-      dir, scene, pattern,
-      [&] { return std::chrono::steady_clock::now() - start > std::chrono::seconds(2); }, SIGTERM);
+      dir, scene, pattern, [&](pid_t pid) { return cpu_seconds(pid) >= 1.0; }, SIGTERM);
   EXPECT_EQ(r.term_signal, 0) << "killed by signal " << r.term_signal << "; " << r.err;
   EXPECT_EQ(r.exit_code, 143) << r.err;  // 128 + SIGTERM
   const std::size_t frames = whole_frames(dir);
