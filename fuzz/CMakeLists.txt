@@ -21,7 +21,7 @@ function(volren_fuzz_target name source)
   target_include_directories(fuzz_${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/src)
   target_compile_options(fuzz_${name} PRIVATE -fsanitize=fuzzer ${VOLREN_WARNINGS})
   target_link_options(fuzz_${name} PRIVATE -fsanitize=fuzzer)
-  target_link_libraries(fuzz_${name} PRIVATE volren::volren)
+  target_link_libraries(fuzz_${name} PRIVATE volren::volren volren_internal)
   target_compile_definitions(fuzz_${name} PRIVATE ${ARGN})
   set(VOLREN_FUZZ_TARGETS ${VOLREN_FUZZ_TARGETS} ${name} CACHE INTERNAL "")
 endfunction()
@@ -30,7 +30,7 @@ function(volren_fuzz_reader name function extension)
                      VOLREN_FUZZ_EXTENSION="${extension}")
 endfunction()
 # Readers whose library this build lacks only throw Error(unsupported): not worth fuzzing.
-get_target_property(_volren_defs volren INTERFACE_COMPILE_DEFINITIONS)
+get_target_property(_volren_defs volren_internal INTERFACE_COMPILE_DEFINITIONS)
 function(volren_have out define)
   if(_volren_defs MATCHES "${define}")
     set(${out} ON PARENT_SCOPE)
@@ -62,7 +62,7 @@ endif()
 
 # Regenerates the format seed corpora: build-fuzz/fuzz/make_seeds fuzz/corpus
 add_executable(make_seeds make_seeds.cpp)
-target_link_libraries(make_seeds PRIVATE volren::volren)
+target_link_libraries(make_seeds PRIVATE volren::volren volren_internal)
 
 # The list scripts/fuzz runs (one target per line).
 file(GENERATE OUTPUT ${CMAKE_BINARY_DIR}/fuzz_targets.txt CONTENT "$<JOIN:${VOLREN_FUZZ_TARGETS},\n>\n")

@@ -43,61 +43,71 @@ add_library(volren STATIC
   frames/stereo.cpp
 )
 add_library(volren::volren ALIAS volren)
+target_compile_features(volren PUBLIC cxx_std_20)
 target_include_directories(volren
   PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
+         $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+# The warnings (and -Werror) are volren's own: PRIVATE, so a consumer's build never sees them.
 target_compile_options(volren PRIVATE $<$<COMPILE_LANGUAGE:CXX>:${VOLREN_WARNINGS}>)
-target_link_libraries(volren PUBLIC Threads::Threads PRIVATE nlohmann_json::nlohmann_json PNG::PNG)
+# nlohmann_json is header-only and used only inside the library: nothing of it is exported.
+target_link_libraries(volren PUBLIC Threads::Threads
+                      PRIVATE $<BUILD_INTERFACE:nlohmann_json::nlohmann_json> PNG::PNG)
+
+# volren_internal: what the in-tree tests, tools and fuzz targets see beyond the public API --
+# the libraries volren links (the tests write files through the formats' own C APIs and decode
+# movies through libavformat) and the VOLREN_HAVE_* macros saying which this build has. The
+# public headers need neither, so for volren itself they are PRIVATE: an installed static
+# library carries them as link-only dependencies (cmake/volrenConfig.cmake.in finds them).
+add_library(volren_internal INTERFACE)
+target_link_libraries(volren_internal INTERFACE volren)
+# VOLREN_LINKED: what the build links, by name, for the package files (cmake/install.cmake).
+set(VOLREN_LINKED "")
+# volren_link_feature(NAME MACRO TARGET...): volren links TARGET... privately and compiles with
+# MACRO=1 (none when MACRO is ""); volren_internal passes both on.
+macro(volren_link_feature name define)
+  target_link_libraries(volren PRIVATE ${ARGN})
+  target_link_libraries(volren_internal INTERFACE ${ARGN})
+  if(NOT "${define}" STREQUAL "")
+    target_compile_definitions(volren PRIVATE ${define}=1)
+    target_compile_definitions(volren_internal INTERFACE ${define}=1)
+  endif()
+  list(APPEND VOLREN_LINKED ${name})
+endmacro()
 
 # Volume file formats (docs/formats.md). Each is built when its Debian -dev package is found;
 # scripts/install-deps installs all four. Without one, its readers and writers throw
-# Error(unsupported) and its tests skip. PUBLIC so the tests can write files through the
-# formats' own C APIs. -DVOLREN_REQUIRE_FORMATS=ON makes a missing library a configure error.
+# Error(unsupported) and its tests skip. -DVOLREN_REQUIRE_FORMATS=ON makes a missing library a
+# configure error. HDF5, teem and NIfTI are found by header and library
+# (cmake/volrenDependencies.cmake says why).
 option(VOLREN_REQUIRE_FORMATS "Fail configuration when a volume format library is missing" OFF)
 set(_volren_formats_missing "")
-# FindHDF5 needs the C language enabled and Debian's NIfTI CMake package names files it does not
-# ship, so these two are found by header and library as well.
-find_path(VOLREN_HDF5_INCLUDE_DIR hdf5.h PATH_SUFFIXES hdf5/serial)
-find_library(VOLREN_HDF5_LIBRARY NAMES hdf5_serial hdf5 PATH_SUFFIXES hdf5/serial)
-if(VOLREN_HDF5_INCLUDE_DIR AND VOLREN_HDF5_LIBRARY)
-  target_include_directories(volren SYSTEM PUBLIC ${VOLREN_HDF5_INCLUDE_DIR})
-  target_link_libraries(volren PUBLIC ${VOLREN_HDF5_LIBRARY})
-  target_compile_definitions(volren PUBLIC VOLREN_HAVE_HDF5=1)
+find_package(ZLIB QUIET)
+include(${PROJECT_SOURCE_DIR}/cmake/volrenDependencies.cmake)
+if(TARGET volren::hdf5)
+  volren_link_feature(hdf5 VOLREN_HAVE_HDF5 volren::hdf5)
 else()
   list(APPEND _volren_formats_missing "HDF5 (libhdf5-dev)")
 endif()
 find_package(TIFF QUIET)
 if(TIFF_FOUND)
-  target_link_libraries(volren PUBLIC TIFF::TIFF)
-  target_compile_definitions(volren PUBLIC VOLREN_HAVE_TIFF=1)
+  volren_link_feature(tiff VOLREN_HAVE_TIFF TIFF::TIFF)
 else()
   list(APPEND _volren_formats_missing "TIFF (libtiff-dev)")
 endif()
-# teem's own CMake package points at its build tree, so find the header and library directly.
-find_path(VOLREN_TEEM_INCLUDE_DIR teem/nrrd.h)
-find_library(VOLREN_TEEM_LIBRARY teem)
-if(VOLREN_TEEM_INCLUDE_DIR AND VOLREN_TEEM_LIBRARY)
-  target_include_directories(volren SYSTEM PUBLIC ${VOLREN_TEEM_INCLUDE_DIR})
-  target_link_libraries(volren PUBLIC ${VOLREN_TEEM_LIBRARY})
-  target_compile_definitions(volren PUBLIC VOLREN_HAVE_NRRD=1)
+if(TARGET volren::teem)
+  volren_link_feature(teem VOLREN_HAVE_NRRD volren::teem)
   # bzip2-encoded NRRD data has no useful bound on its expansion; with libbz2 the reader counts
   # the decompressed bytes before teem allocates them (docs/reliability.md).
   find_package(BZip2 QUIET)
   if(BZIP2_FOUND)
-    target_link_libraries(volren PRIVATE BZip2::BZip2)
-    target_compile_definitions(volren PRIVATE VOLREN_HAVE_BZIP2=1)
+    volren_link_feature(bzip2 VOLREN_HAVE_BZIP2 BZip2::BZip2)
   endif()
 else()
   list(APPEND _volren_formats_missing "NRRD (libteem-dev)")
 endif()
-find_path(VOLREN_NIFTI_INCLUDE_DIR nifti2_io.h PATH_SUFFIXES nifti)
-find_library(VOLREN_NIFTI_LIBRARY nifti2)
-find_library(VOLREN_ZNZ_LIBRARY znz)
-find_package(ZLIB QUIET)
-if(VOLREN_NIFTI_INCLUDE_DIR AND VOLREN_NIFTI_LIBRARY AND VOLREN_ZNZ_LIBRARY AND ZLIB_FOUND)
-  target_include_directories(volren SYSTEM PUBLIC ${VOLREN_NIFTI_INCLUDE_DIR})
-  target_link_libraries(volren PUBLIC ${VOLREN_NIFTI_LIBRARY} ${VOLREN_ZNZ_LIBRARY} ZLIB::ZLIB)
-  target_compile_definitions(volren PUBLIC VOLREN_HAVE_NIFTI=1)
+if(TARGET volren::nifti)
+  volren_link_feature(nifti VOLREN_HAVE_NIFTI volren::nifti)
 else()
   list(APPEND _volren_formats_missing "NIfTI (libnifti2-dev)")
 endif()
@@ -122,9 +132,7 @@ if(PKG_CONFIG_FOUND)
   pkg_check_modules(VOLREN_LIBAV QUIET IMPORTED_TARGET libavcodec libavformat libavutil libswscale)
 endif()
 if(VOLREN_LIBAV_FOUND)
-  # PUBLIC so the tests can decode movies through libavformat themselves.
-  target_link_libraries(volren PUBLIC PkgConfig::VOLREN_LIBAV)
-  target_compile_definitions(volren PUBLIC VOLREN_HAVE_LIBAV=1)
+  volren_link_feature(libav VOLREN_HAVE_LIBAV PkgConfig::VOLREN_LIBAV)
   message(STATUS "volren: MP4 output enabled (libavcodec ${VOLREN_LIBAV_libavcodec_VERSION})")
 elseif(VOLREN_REQUIRE_MOVIES)
   message(FATAL_ERROR "volren: libav (libavcodec libavformat libavutil libswscale) not found")
@@ -140,9 +148,10 @@ if(VOLREN_CUDA)
     set(CMAKE_CUDA20_EXTENSION_COMPILE_OPTION "-std=c++20")
   endif()
   target_sources(volren PRIVATE cuda/cuda_backend.cu cuda/device_cache.cu cuda/occupancy.cu)
-  target_compile_definitions(volren PUBLIC VOLREN_HAVE_CUDA=1)
   target_compile_options(volren PRIVATE
     $<$<COMPILE_LANGUAGE:CUDA>:--expt-relaxed-constexpr -Xcompiler=-Wall,-Wextra -lineinfo>)
   set_target_properties(volren PROPERTIES CUDA_SEPARABLE_COMPILATION OFF)
-  target_link_libraries(volren PUBLIC CUDA::cudart_static)
+  # The CUDA runtime is a usage requirement: a program linking the static library links it too.
+  volren_link_feature(cuda VOLREN_HAVE_CUDA CUDA::cudart_static)
 endif()
+set(VOLREN_LINKED ${VOLREN_LINKED} PARENT_SCOPE)

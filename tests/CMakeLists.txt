@@ -11,7 +11,8 @@ file(GLOB VOLREN_CPU_TEST_SOURCES CONFIGURE_DEPENDS
 add_executable(volren_tests ${VOLREN_CPU_TEST_SOURCES})
 target_include_directories(volren_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/src)
 target_compile_options(volren_tests PRIVATE ${VOLREN_WARNINGS})
-target_link_libraries(volren_tests PRIVATE volren::volren GTest::gtest_main)
+# volren_internal: the format libraries' own APIs and VOLREN_HAVE_* (src/CMakeLists.txt).
+target_link_libraries(volren_tests PRIVATE volren::volren volren_internal GTest::gtest_main)
 target_compile_definitions(volren_tests PRIVATE
   VOLREN_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   $<$<TARGET_EXISTS:volren_cli>:VOLREN_CLI_PATH="$<TARGET_FILE:volren_cli>">)
@@ -44,9 +45,10 @@ if(VOLREN_GPU_TEST_SOURCES)
   file(GLOB VOLREN_TEST_SUPPORT CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/support/*.cpp)
   add_executable(volren_gpu_tests ${VOLREN_GPU_TEST_SOURCES} ${VOLREN_TEST_SUPPORT})
   target_include_directories(volren_gpu_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/src)
-  target_link_libraries(volren_gpu_tests PRIVATE volren::volren GTest::gtest_main)
+  target_link_libraries(volren_gpu_tests PRIVATE volren::volren volren_internal GTest::gtest_main)
   if(VOLREN_CUDA)
     target_link_libraries(volren_gpu_tests PRIVATE CUDA::cudart_static)
   endif()
   gtest_discover_tests(volren_gpu_tests PROPERTIES LABELS gpu DISCOVERY_TIMEOUT 60)
 endif()
+

@@ -4,7 +4,8 @@
 add_executable(volren_cuda_bench cuda_bench.cpp)
 target_include_directories(volren_cuda_bench PRIVATE ${PROJECT_SOURCE_DIR}/src)
 target_compile_options(volren_cuda_bench PRIVATE ${VOLREN_WARNINGS})
-target_link_libraries(volren_cuda_bench PRIVATE volren::volren CUDA::cudart_static)
+# volren_internal: VOLREN_HAVE_CUDA, under which render/backend.hpp declares the CUDA backend.
+target_link_libraries(volren_cuda_bench PRIVATE volren::volren volren_internal CUDA::cudart_static)
 
 if(VOLREN_BUILD_TESTS)
   # Smoke test on a GPU machine; exit code 77 (skipped) without a device.
