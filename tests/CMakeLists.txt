@@ -52,3 +52,11 @@ if(VOLREN_GPU_TEST_SOURCES)
   gtest_discover_tests(volren_gpu_tests PROPERTIES LABELS gpu DISCOVERY_TIMEOUT 60)
 endif()
 
+# The installed library as another project uses it: find_package(volren) and pkg-config
+# (scripts/test-consumer install). The add_subdirectory check compiles the library again, so
+# scripts/test runs it after ctest instead.
+if(VOLREN_INSTALL)
+  add_test(NAME consumer_install
+           COMMAND ${PROJECT_SOURCE_DIR}/scripts/test-consumer install ${PROJECT_BINARY_DIR})
+  set_tests_properties(consumer_install PROPERTIES LABELS consumer TIMEOUT 600)
+endif()
