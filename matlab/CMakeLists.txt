@@ -62,7 +62,8 @@ if(VOLREN_BUILD_TESTS AND VOLREN_OCTAVE_CLI AND VOLREN_MKOCTFILE)
   # addpath prepends, so the build's MEX file comes first (before one volren_build put in
   # the source folder).
   set(_paths "addpath('${CMAKE_CURRENT_SOURCE_DIR}/tests'), addpath('${CMAKE_CURRENT_SOURCE_DIR}'), addpath('${CMAKE_CURRENT_BINARY_DIR}'),")
-  set(_env "VOLREN_TEST_BINARY_DIR=${CMAKE_CURRENT_BINARY_DIR}")
+  # VOLREN_BUILD_DIR: the toolbox's own MEX lookup (volren_setup) finds this build's MEX file.
+  set(_env "VOLREN_TEST_BINARY_DIR=${CMAKE_CURRENT_BINARY_DIR}" "VOLREN_BUILD_DIR=${PROJECT_BINARY_DIR}")
   if(TARGET volren_cli)
     list(APPEND _env "VOLREN_CLI=$<TARGET_FILE:volren_cli>")
   endif()

@@ -182,7 +182,9 @@ rendered_images_structure = render.renderSequence(total_frames, [0, beta, 0]);
 rendered_images_combined = rendered_images_main + double(rendered_images_structure);
 
 normalized_images = VolumeRender.normalizeSequence(rendered_images_combined);
-normalized_images = 1 - sqrt(normalized_images);   % sqrt, then white background
+% sqrt, then the complement: a white background (imcomplement is the Image Processing
+% Toolbox's; in Octave the toolbox brings its own, see volren_setup)
+normalized_images = imcomplement(sqrt(normalized_images));
 
 mov = immovie(normalized_images);
 implay(mov, 15);

@@ -1,8 +1,8 @@
-% The replacements of h5read, h5readatt, VideoWriter, immovie and implay that the toolbox puts
-% on the path where Octave lacks them (volren_setup, run by the folder's PKG_ADD).
+% The replacements of h5read, h5readatt, VideoWriter, immovie, implay and imcomplement that the
+% toolbox puts on the path where Octave lacks them (volren_setup, run by the folder's PKG_ADD).
 
 %!test  % they are on the path (in MATLAB the built-in ones would be)
-%! for name = {'h5read', 'h5readatt', 'VideoWriter', 'immovie', 'implay'}
+%! for name = {'h5read', 'h5readatt', 'VideoWriter', 'immovie', 'implay', 'imcomplement'}
 %!   assert(exist(name{1}) ~= 0, name{1});
 %! end
 
@@ -127,3 +127,29 @@
 %! writeVideo(v, rand(4, 4, 3));
 %! writeVideo(v, rand(5, 4, 3));
 %!error id=volren:io v = VideoWriter(fullfile(tempdir(), 'no-such-folder-volren', 'a'), 'MPEG-4'); open(v);
+
+%!test  % imcomplement as documented for the Image Processing Toolbox's: each class's complement
+%! assert(imcomplement(single([0 0.25 1])), single([1 0.75 0]));
+%! assert(class(imcomplement(single(0.5))), 'single');
+%! assert(imcomplement([0.2; 1.5]), [0.8; -0.5], 1e-15);         % double: 1 - x, not clamped
+%! assert(imcomplement(uint8([0 10 255])), uint8([255 245 0]));   % unsigned: intmax - x
+%! assert(imcomplement(uint16([0 1000 65535])), uint16([65535 64535 0]));
+%! assert(imcomplement(int8([-128 0 127])), int8([127 -1 -128]));  % signed: min <-> max
+%! assert(imcomplement(int16([-32768 5])), int16([32767 -6]));
+%! assert(imcomplement(logical([1 0; 0 1])), logical([0 1; 1 0]));
+%! x = rand(5, 4, 3, 2);                                           % any size: a sequence
+%! y = imcomplement(x);
+%! assert(size(y), size(x));
+%! assert(y + x, ones(size(x)), 1e-15);
+
+%!test  % the toolbox's own refuses what is not an image
+%! if ~isempty(strfind(which('imcomplement'), fullfile('compat', 'imcomplement')))
+%!   for bad = {'abc', 1 + 2i, {1}}
+%!     try
+%!       imcomplement(bad{1});
+%!       error('test:noError', 'imcomplement accepted a %s', class(bad{1}));
+%!     catch err
+%!       assert(err.identifier, 'volren:invalidArgument');
+%!     end
+%!   end
+%! end
