@@ -4,9 +4,12 @@ classdef Volume < handle
     %   v = Volume(data) wraps the array DATA, indexed (x, y, z): size(data) is
     %   [nx ny nz] and data(i, j, k) is voxel (i-1, j-1, k-1) of the renderer.
     %   single is kept as it is; uint8 and uint16 are kept to save memory (the
-    %   renderer reads them as value/255 and value/65535); logical and every other
-    %   real numeric type are converted to single. Complex, sparse, empty, non-numeric
-    %   and more-than-3-D data are errors (volren:invalidArgument).
+    %   renderer samples every type in its stored units); logical and every other
+    %   real numeric type are converted to single. DATA must be 3-D (nx x ny x nz
+    %   with nz >= 2) or a scalar, the constant volume Volume(1): as with MATLAB's
+    %   volshow, a 2-D array -- which includes nx x ny x 1, since MATLAB drops
+    %   trailing singleton dimensions -- is an error, as are complex, sparse, empty,
+    %   non-numeric and more-than-3-D data (volren:invalidArgument).
     %
     %   Volume is a handle class: assigning it to several VolumeRender properties
     %   (e.g. VolumeEmission and VolumeAbsorption) shares one volume, which the
@@ -57,7 +60,7 @@ classdef Volume < handle
 
     methods
         function this = Volume(data)
-            % Volume  Create a volume from a 1-, 2- or 3-D real array, indexed (x, y, z).
+            % Volume  Create a volume from a 3-D real array (or a scalar), indexed (x, y, z).
             if nargin < 1
                 error('volren:invalidArgument', ...
                       'Volume: data is missing; use Volume(data), e.g. Volume(1) for a constant');
@@ -95,11 +98,15 @@ classdef Volume < handle
                 dims = max(1, round(this.size() * double(newsize)));
             elseif numel(newsize) == 3 && all(newsize == round(newsize))
                 dims = double(newsize(:)');
-            elseif numel(newsize) == 2 && all(newsize == round(newsize))
-                dims = [double(newsize(:)'), 1];
             else
                 error('volren:invalidArgument', ...
-                      'Volume.resize: newsize must be a scalar scale or 3 positive integers');
+                      ['Volume.resize: newsize must be a scalar scale or [nx ny nz], ', ...
+                       '3 positive integers']);
+            end
+            if dims(3) == 1 && prod(dims) > 1
+                error('volren:invalidArgument', ...
+                      ['Volume.resize: the new size [%d %d %d] would be 2-D (nz = 1); a ', ...
+                       'volume must be 3-D or a scalar'], dims);
             end
             this.Data = volren_mex('resize', this.Data, dims);
         end
@@ -242,12 +249,25 @@ classdef Volume < handle
                 error('volren:invalidArgument', '%s: must not be empty', name);
             end
             if ndims(data) > 3
-                error('volren:invalidArgument', '%s: must have at most 3 dimensions, got %d', ...
-                      name, ndims(data));
+                error('volren:invalidArgument', ...
+                      '%s: a volume must be 3-D (nx x ny x nz), got %d dimensions (%s)', ...
+                      name, ndims(data), Volume.sizeText(data));
+            end
+            if ndims(data) < 3 && ~isscalar(data)
+                % As volshow: MATLAB drops trailing singleton dimensions, so an nx x ny x 1
+                % array is 2-D and refused too; a scalar is the constant volume Volume(1).
+                error('volren:invalidArgument', ...
+                      ['%s: a volume must be 3-D (nx x ny x nz with nz >= 2) or a scalar ', ...
+                       '(a constant), got a 2-D %s array; for one slice, repeat it: ', ...
+                       'cat(3, d, d)'], name, Volume.sizeText(data));
             end
             if ~(isa(data, 'single') || isa(data, 'uint8') || isa(data, 'uint16'))
                 data = single(data);
             end
+        end
+
+        function s = sizeText(data)
+            s = strjoin(arrayfun(@num2str, size(data), 'UniformOutput', false), 'x');
         end
 
         function [da, db] = maskOperands(a, b, op)
