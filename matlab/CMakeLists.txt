@@ -16,10 +16,12 @@ set(VOLREN_MEX_SOURCES
     ${CMAKE_CURRENT_SOURCE_DIR}/src/mex_render.cpp
     ${CMAKE_CURRENT_SOURCE_DIR}/src/mex_scenes.cpp
     ${CMAKE_CURRENT_SOURCE_DIR}/src/mex_volumes.cpp
-    ${CMAKE_CURRENT_SOURCE_DIR}/src/mex_files.cpp)
+    ${CMAKE_CURRENT_SOURCE_DIR}/src/mex_files.cpp
+    ${CMAKE_CURRENT_SOURCE_DIR}/src/mex_names.cpp)
 set(VOLREN_MEX_HEADERS
     ${CMAKE_CURRENT_SOURCE_DIR}/src/mex_args.hpp
     ${CMAKE_CURRENT_SOURCE_DIR}/src/mex_commands.hpp
+    ${CMAKE_CURRENT_SOURCE_DIR}/src/mex_names.hpp
     ${CMAKE_CURRENT_SOURCE_DIR}/src/mex_state.hpp)
 # Passed to build_mex.cmake as one argument: a ;-list would split into several.
 string(REPLACE ";" "|" _mex_sources_arg "${VOLREN_MEX_SOURCES}")

@@ -347,18 +347,21 @@ classdef VolumeRender < handle
     end
 
     % Property validation: Octave ignores size/class declarations in properties
-    % blocks, so every rule is checked here, with the property's name in the error.
+    % blocks, so every rule is checked here, when the property is assigned, with the
+    % property's name in the error; a failed assignment leaves the property as it was.
+    % Rules the library states (camera values) are asked of it ('check'), and what only
+    % render() can tell (image size limits, voxel values) names the property too.
     methods
         function set.FocalLength(this, v)
             v = VolumeRender.realScalar(v, 'FocalLength');
-            if v <= 0
-                error('volren:invalidArgument', 'FocalLength must be > 0, got %g', v);
-            end
+            volren_mex('check', 'FocalLength', v);   % the library's rule: in (0, 1e18]
             this.FocalLength = v;
         end
 
         function set.DistanceToObject(this, v)
-            this.DistanceToObject = VolumeRender.realScalar(v, 'DistanceToObject');
+            v = VolumeRender.realScalar(v, 'DistanceToObject');
+            volren_mex('check', 'DistanceToObject', v);
+            this.DistanceToObject = v;
         end
 
         function set.OpacityThreshold(this, v)
@@ -397,7 +400,9 @@ classdef VolumeRender < handle
         end
 
         function set.CameraXOffset(this, v)
-            this.CameraXOffset = VolumeRender.realScalar(v, 'CameraXOffset');
+            v = VolumeRender.realScalar(v, 'CameraXOffset');
+            volren_mex('check', 'CameraXOffset', v);   % the stereo rule: >= 0
+            this.CameraXOffset = v;
         end
 
         function set.StereoOutput(this, v)
@@ -426,6 +431,7 @@ classdef VolumeRender < handle
             if ~isnumeric(v) || ~isreal(v) || ~isequal(size(v), [3 3]) || any(~isfinite(v(:)))
                 error('volren:invalidArgument', 'RotationMatrix must be a finite real 3x3 matrix');
             end
+            volren_mex('check', 'RotationMatrix', double(v));   % orthonormal columns
             this.RotationMatrix = double(v);
         end
 

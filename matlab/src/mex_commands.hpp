@@ -14,6 +14,7 @@ void cmd_backends(const Call& c);
 void cmd_new(const Call& c);
 void cmd_delete(const Call& c);
 void cmd_render(const Call& c);
+void cmd_check(const Call& c);
 void cmd_mem_info(const Call& c);
 void cmd_mem_clear(const Call& c);
 void cmd_state(const Call& c);

@@ -127,6 +127,7 @@ void dispatch(const Call& c) {
       {"new", cmd_new},
       {"delete", cmd_delete},
       {"render", cmd_render},
+      {"check", cmd_check},
       {"renderScene", cmd_render_scene},
       {"renderSceneFile", cmd_render_scene_file},
       {"normalize", cmd_normalize},

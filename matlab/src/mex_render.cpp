@@ -1,4 +1,4 @@
-// volren_mex's renderer commands: new, delete, render, renderScene, memInfo, memClear and the
+// volren_mex's renderer commands: new, delete, render, check, memInfo, memClear and the
 // MEX-wide counters (state). The volumes a render names come in as borrowed views
 // (resolve_volume, mex_main.cpp).
 #include <cmath>
@@ -12,6 +12,7 @@
 #include "mex.h"
 #include "mex_args.hpp"
 #include "mex_commands.hpp"
+#include "mex_names.hpp"
 #include "mex_state.hpp"
 #include "volren/camera.hpp"
 #include "volren/image.hpp"
@@ -149,6 +150,8 @@ void cmd_mem_info(const Call& c) {
   c.plhs[0] = s;
 }
 
+namespace {
+
 // volren_mex('render', handle, cfg, ids, versions, data1, ..., dataK)
 //   -> rgb (H x W x 3 [x n] single) [, alpha (H x W [x n] single)]
 // cfg (built by VolumeRender.m; world conventions already applied there):
@@ -157,7 +160,7 @@ void cmd_mem_info(const Call& c) {
 //   elementSize (x y z), lights (N x 6: x y z r g b), emission, absorption, reflection,
 //   gradientX, gradientY, gradientZ, illumination, mask (volume indices, 0 = none),
 //   maskThreshold, allowNonFinite, step (0 = the SPEC §4 default).
-void cmd_render(const Call& c) {
+void render_call(const Call& c) {
   c.outputs(2);
   RendererState& rs = renderer_for(c.at(0, "handle"));
   const mxArray* cfg = c.at(1, "cfg");
@@ -315,6 +318,58 @@ void cmd_render(const Call& c) {
   }
   c.plhs[0] = rgb;
   if (c.nlhs >= 2) c.plhs[1] = alpha;
+}
+
+}  // namespace
+
+// The library's checks name its own arguments (passes[0].opacity_threshold, camera.x_offset);
+// a VolumeRender user set properties: errors and warnings name those (mex_names.hpp).
+void cmd_render(const Call& c) {
+  const std::size_t first_warning = state().warnings.size();
+  try {
+    render_call(c);
+  } catch (const volren::Error& e) {
+    rename_warnings(first_warning);
+    throw with_property_names(e);
+  }
+  rename_warnings(first_warning);
+}
+
+// volren_mex('check', property, value): the library's rule for one camera property of
+// VolumeRender, for its set methods (an assignment fails at once, as render() would):
+// 'FocalLength', 'DistanceToObject', 'CameraXOffset' (a finite scalar) or 'RotationMatrix'
+// (3x3). Errors name the property.
+void cmd_check(const Call& c) {
+  c.inputs(2);
+  c.outputs(0);
+  const std::string property = text(c.at(0, "property"), "property");
+  const mxArray* value = c.at(1, "value");
+  try {
+    volren::Camera camera;
+    if (property == "FocalLength") {
+      camera.focal_length = static_cast<float>(scalar(value, property));
+    } else if (property == "DistanceToObject") {
+      camera.distance = static_cast<float>(scalar(value, property));
+    } else if (property == "CameraXOffset") {
+      // The stereo rule (SPEC §8), with the default focal length and a one-pixel image.
+      (void)volren::stereo_delta(static_cast<float>(scalar(value, property)), camera.focal_length,
+                                 1);
+    } else if (property == "RotationMatrix") {
+      const std::vector<double> m = finite_values(value, property, 9);
+      if (mxGetM(value) != 3 || mxGetN(value) != 3) invalid(property, "must be 3x3");
+      for (int r = 0; r < 3; ++r) {
+        for (int col = 0; col < 3; ++col)
+          camera.rotation.m[r][col] = static_cast<float>(m[r + 3 * col]);
+      }
+    } else {
+      invalid("property",
+              "must be FocalLength, DistanceToObject, CameraXOffset or RotationMatrix, got " +
+                  property);
+    }
+    camera.validate();
+  } catch (const volren::Error& e) {
+    throw with_property_names(e);
+  }
 }
 
 // volren_mex('state') -> struct with the MEX-wide counters (for tests).

@@ -276,24 +276,22 @@
 %! r = small_scene(ones(4, 4, 4));
 %! r.render();
 
-%!error id=volren:invalidArgument  % a rotation that is not orthonormal
-%! warning('off', 'volren:noReflectedLight', 'local');
+%!error <RotationMatrix: must be orthonormal>  % a rotation that is not orthonormal, when assigned
 %! r = small_scene(ones(4, 4, 4));
 %! r.RotationMatrix = [1 0 0; 0 2 0; 0 0 1];
-%! r.render();
 
 %!test  % a failed render leaves the renderer usable
 %! warning('off', 'volren:noReflectedLight', 'local');
 %! r = small_scene(ones(4, 4, 4));
 %! good = r.render();
-%! r.RotationMatrix = [1 0 0; 0 2 0; 0 0 1];
+%! r.VolumeEmission.Data(2) = NaN;
 %! try
 %!   r.render();
 %!   error('expected a failure');
 %! catch e
 %!   assert(e.identifier, 'volren:invalidArgument');
 %! end
-%! r.RotationMatrix = eye(3);
+%! r.VolumeEmission.Data(2) = 1;
 %! assert(r.render(), good);
 
 %!test  % Backend 'cuda' without a CUDA device is volren:unsupported
