@@ -32,21 +32,29 @@
 %!  end
 %!endfunction
 
-%!test  % no MEX file anywhere: volren:noMex saying where it looked and how to build it
+%!test  % no MEX file anywhere: volren:noMex naming the folders and the build; then built, found
 %! root = volren_test_dir();
 %! toolbox = copy_toolbox(root);
 %! empty = volren_test_dir();
+%! build = fullfile(root, 'build', 'matlab');
+%! mex = fullfile(getenv('VOLREN_TEST_BINARY_DIR'), ['volren_mex.', mexext()]);
 %! code = sprintf(['addpath(''%s'');\n', ...
 %!                 'try, Volume(1); catch e, printf(''[%%s] %%s\\n'', e.identifier, e.message); end\n', ...
-%!                 'try, h5read(''x.h5'', ''/a''); catch e, printf(''[%%s]\\n'', e.identifier); end\n'], ...
-%!                toolbox);
+%!                 'try, h5read(''x.h5'', ''/a''); catch e, printf(''[%%s]\\n'', e.identifier); end\n', ...
+%!                 'mkdir(''%s''); copyfile(''%s'', ''%s'');\n', ...
+%!                 'v = Volume(ones(2, 2, 2)); printf(''size=%%s\\n'', mat2str(v.size()));\n', ...
+%!                 'printf(''mex=%%s\\n'', which(''volren_mex''));\n'], ...
+%!                toolbox, build, mex, build);
 %! out = run_ok(code, {['VOLREN_BUILD_DIR=', empty]});
-%! assert(numel(strfind(out, '[volren:noMex]')), 2, out);
-%! assert(~isempty(strfind(out, 'is not built')), out);
-%! assert(~isempty(strfind(out, 'cmake -S . -B build && cmake --build build -j2')), out);
-%! assert(~isempty(strfind(out, 'volren_build')), out);
-%! assert(~isempty(strfind(out, [empty, '/matlab, ', toolbox, ', ', root, '/build/matlab'])), out);
-%! assert(isempty(strfind(out, 'undefined')), out);
+%! assert(numel(strfind(out, '[volren:noMex]')) == 2, '%s', out);
+%! assert(~isempty(strfind(out, 'is not built')), '%s', out);
+%! assert(~isempty(strfind(out, 'cmake -S . -B build && cmake --build build -j2')), '%s', out);
+%! assert(~isempty(strfind(out, 'volren_build')), '%s', out);
+%! assert(~isempty(strfind(out, [empty, '/matlab, ', toolbox, ', ', build])), '%s', out);
+%! assert(isempty(strfind(out, 'undefined')), '%s', out);
+%! % built after addpath: the next call finds it, without a restart
+%! assert(~isempty(strfind(out, 'size=[2 2 2]')), '%s', out);
+%! assert(~isempty(strfind(out, ['mex=', build, '/volren_mex.', mexext()])), '%s', out);
 
 %!test  % the README build's <repository>/build/matlab; the toolbox's folders go with rmpath
 %! root = volren_test_dir();
@@ -59,39 +67,21 @@
 %!                 'printf(''after=%%d %%d\\n'', exist(''volren_mex''), exist(''imcomplement''));\n'], ...
 %!                toolbox, toolbox);
 %! out = run_ok(code, {'-VOLREN_BUILD_DIR'});
-%! assert(~isempty(strfind(out, ['mex=', root, '/build/matlab/volren_mex.', mexext()])), out);
-%! assert(~isempty(strfind(out, 'size=[2 2 2]')), out);
-%! assert(~isempty(strfind(out, 'after=0 0')), out);
+%! assert(~isempty(strfind(out, ['mex=', root, '/build/matlab/volren_mex.', mexext()])), '%s', out);
+%! assert(~isempty(strfind(out, 'size=[2 2 2]')), '%s', out);
+%! assert(~isempty(strfind(out, 'after=0 0')), '%s', out);
 
-%!test  % beside the .m files (volren_build's output, an installed share/volren/matlab)
+%!test  % VOLREN_BUILD_DIR comes first; without it, the MEX file beside the .m files (where
+%!      % volren_build writes it, and an installed share/volren/matlab keeps it)
 %! root = volren_test_dir();
 %! toolbox = copy_toolbox(root);
 %! put_mex(toolbox);
-%! code = sprintf('addpath(''%s''); printf(''mex=%%s\\n'', which(''volren_mex'')); Volume(1);', toolbox);
-%! out = run_ok(code, {'-VOLREN_BUILD_DIR'});
-%! assert(~isempty(strfind(out, ['mex=', toolbox, '/volren_mex.', mexext()])), out);
-
-%!test  % VOLREN_BUILD_DIR comes first
-%! root = volren_test_dir();
-%! toolbox = copy_toolbox(root);
-%! put_mex(fullfile(root, 'build', 'matlab'));
 %! other = volren_test_dir();
 %! put_mex(fullfile(other, 'matlab'));
-%! code = sprintf('addpath(''%s''); printf(''mex=%%s\\n'', which(''volren_mex''));', toolbox);
+%! code = sprintf(['addpath(''%s''); printf(''first=%%s\\n'', which(''volren_mex''));\n', ...
+%!                 'rmpath(''%s''); setenv(''VOLREN_BUILD_DIR'', '''');\n', ...
+%!                 'addpath(''%s''); printf(''then=%%s\\n'', which(''volren_mex'')); Volume(1);\n'], ...
+%!                toolbox, toolbox, toolbox);
 %! out = run_ok(code, {['VOLREN_BUILD_DIR=', other]});
-%! assert(~isempty(strfind(out, ['mex=', other, '/matlab/volren_mex.', mexext()])), out);
-
-%!test  % built after addpath: the next call finds it, without a restart
-%! root = volren_test_dir();
-%! toolbox = copy_toolbox(root);
-%! mex = fullfile(getenv('VOLREN_TEST_BINARY_DIR'), ['volren_mex.', mexext()]);
-%! code = sprintf(['addpath(''%s'');\n', ...
-%!                 'try, Volume(1); catch e, printf(''[%%s]\\n'', e.identifier); end\n', ...
-%!                 'mkdir(''%s''); copyfile(''%s'', ''%s'');\n', ...
-%!                 'v = Volume(ones(2, 2, 2)); printf(''size=%%s\\n'', mat2str(v.size()));\n', ...
-%!                 'printf(''mex=%%s\\n'', which(''volren_mex''));\n'], ...
-%!                toolbox, fullfile(root, 'build', 'matlab'), mex, fullfile(root, 'build', 'matlab'));
-%! out = run_ok(code, {'-VOLREN_BUILD_DIR'});
-%! assert(~isempty(strfind(out, '[volren:noMex]')), out);
-%! assert(~isempty(strfind(out, 'size=[2 2 2]')), out);
-%! assert(~isempty(strfind(out, ['mex=', root, '/build/matlab/volren_mex.', mexext()])), out);
+%! assert(~isempty(strfind(out, ['first=', other, '/matlab/volren_mex.', mexext()])), '%s', out);
+%! assert(~isempty(strfind(out, ['then=', toolbox, '/volren_mex.', mexext()])), '%s', out);
