@@ -16,10 +16,12 @@ set(VOLREN_MEX_SOURCES
     ${CMAKE_CURRENT_SOURCE_DIR}/src/mex_render.cpp
     ${CMAKE_CURRENT_SOURCE_DIR}/src/mex_scenes.cpp
     ${CMAKE_CURRENT_SOURCE_DIR}/src/mex_volumes.cpp
-    ${CMAKE_CURRENT_SOURCE_DIR}/src/mex_files.cpp)
+    ${CMAKE_CURRENT_SOURCE_DIR}/src/mex_files.cpp
+    ${CMAKE_CURRENT_SOURCE_DIR}/src/mex_names.cpp)
 set(VOLREN_MEX_HEADERS
     ${CMAKE_CURRENT_SOURCE_DIR}/src/mex_args.hpp
     ${CMAKE_CURRENT_SOURCE_DIR}/src/mex_commands.hpp
+    ${CMAKE_CURRENT_SOURCE_DIR}/src/mex_names.hpp
     ${CMAKE_CURRENT_SOURCE_DIR}/src/mex_state.hpp)
 # Passed to build_mex.cmake as one argument: a ;-list would split into several.
 string(REPLACE ";" "|" _mex_sources_arg "${VOLREN_MEX_SOURCES}")
@@ -62,7 +64,8 @@ if(VOLREN_BUILD_TESTS AND VOLREN_OCTAVE_CLI AND VOLREN_MKOCTFILE)
   # addpath prepends, so the build's MEX file comes first (before one volren_build put in
   # the source folder).
   set(_paths "addpath('${CMAKE_CURRENT_SOURCE_DIR}/tests'), addpath('${CMAKE_CURRENT_SOURCE_DIR}'), addpath('${CMAKE_CURRENT_BINARY_DIR}'),")
-  set(_env "VOLREN_TEST_BINARY_DIR=${CMAKE_CURRENT_BINARY_DIR}")
+  # VOLREN_BUILD_DIR: the toolbox's own MEX lookup (volren_setup) finds this build's MEX file.
+  set(_env "VOLREN_TEST_BINARY_DIR=${CMAKE_CURRENT_BINARY_DIR}" "VOLREN_BUILD_DIR=${PROJECT_BINARY_DIR}")
   if(TARGET volren_cli)
     list(APPEND _env "VOLREN_CLI=$<TARGET_FILE:volren_cli>")
   endif()
