@@ -17,6 +17,7 @@
 
 #include "io/json_fields.hpp"
 #include "io/scene_animation.hpp"
+#include "io/scene_camera.hpp"
 #include "io/scene_document.hpp"
 #include "io/volume_sources.hpp"
 #include "volren/error.hpp"
@@ -104,28 +105,26 @@ std::vector<Light> parse_lights(const json& j, const std::string& path) {
 Camera parse_camera(const json& j) {
   const std::string path = "camera";
   object_at(j, path);
-  check_keys(j, path, {"focal_length", "distance", "x_offset", "rotate", "rotation"});
+  check_keys(j, path,
+             {"focal_length", "distance", "x_offset", "rotate", "rotation", "view", "look_at",
+              "azimuth", "elevation"});
   Camera camera;
   if (const json* v = find(j, "focal_length")) {
     camera.focal_length = positive_float(*v, "camera.focal_length");
   }
   if (const json* v = find(j, "distance")) camera.distance = finite_float(*v, "camera.distance");
   if (const json* v = find(j, "x_offset")) camera.x_offset = finite_float(*v, "camera.x_offset");
-  const json* rotate = find(j, "rotate");
-  const json* rotation = find(j, "rotation");
-  if (rotate != nullptr && rotation != nullptr) {
-    fail("camera.rotation", "give either \"rotate\" or \"rotation\", not both");
-  }
-  if (rotate != nullptr || rotation != nullptr) {
-    const std::string at = rotate != nullptr ? "camera.rotate" : "camera.rotation";
-    camera.rotation = rotate != nullptr ? json_fields::rotate_list(*rotate, at)
-                                        : json_fields::mat3(*rotation, at);
+  const scene_detail::CameraOrientation orientation =
+      scene_detail::parse_camera_orientation(j, path);
+  if (orientation.distance) camera.distance = *orientation.distance;
+  if (orientation.rotation) {
+    camera.rotation = *orientation.rotation;
     // Only the rotation can fail here (the other fields passed above); a long rotate list can
     // drift from orthonormal in float, and the file would not read back once written.
     try {
       camera.validate();
     } catch (const Error& e) {
-      fail(at, json_fields::rule_of(e));
+      fail(orientation.key, json_fields::rule_of(e));
     }
   }
   return camera;

@@ -14,9 +14,10 @@
 #include <vector>
 
 #include "io/json_fields.hpp"
+#include "io/scene_camera.hpp"
 #include "volren/animation.hpp"
-#include "volren/error.hpp"
 #include "volren/camera.hpp"
+#include "volren/error.hpp"
 
 namespace volren::scene_detail {
 
@@ -342,21 +343,20 @@ Animation parse_animation(const json& j, const Scene& scene) {
     for (std::size_t k = 0; k < keys->size(); ++k) {
       const std::string at = element("animation.camera_keyframes", k);
       const json& key = object_at((*keys)[k], at);
-      check_keys(key, at, {"frame", "rotate", "rotation", "distance", "focal_length"});
+      check_keys(key, at,
+                 {"frame", "rotate", "rotation", "view", "look_at", "azimuth", "elevation",
+                  "distance", "focal_length"});
       const int frame = keyed_frame(key, at, a.frames, previous);
       previous = frame;
-      const json* rotate = find(key, "rotate");
-      const json* rotation = find(key, "rotation");
-      if (rotate != nullptr && rotation != nullptr) {
-        fail(member(at, "rotation"), "give either \"rotate\" or \"rotation\", not both");
+      // The same orientation keys as "camera" (src/io/scene_camera.cpp): a keyed rotation, and
+      // with look_at a keyed distance.
+      const CameraOrientation orientation = parse_camera_orientation(key, at);
+      if (orientation.rotation) {
+        // A rotation: orthonormal, det +1.
+        (void)quat_from_matrix(*orientation.rotation, orientation.key.c_str());
+        a.camera.rotation.push_back({frame, *orientation.rotation});
       }
-      if (rotate != nullptr || rotation != nullptr) {
-        const std::string key_path = member(at, rotate != nullptr ? "rotate" : "rotation");
-        const Mat3 m = rotate != nullptr ? json_fields::rotate_list(*rotate, key_path)
-                                         : json_fields::mat3(*rotation, key_path);
-        (void)quat_from_matrix(m, key_path.c_str());  // a rotation: orthonormal, det +1
-        a.camera.rotation.push_back({frame, m});
-      }
+      if (orientation.distance) a.camera.distance.push_back({frame, *orientation.distance});
       if (const json* d = find(key, "distance")) {
         a.camera.distance.push_back({frame, finite_float(*d, member(at, "distance"))});
       }
