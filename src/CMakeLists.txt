@@ -25,6 +25,7 @@ add_library(volren STATIC
   cpu/cpu_backend.cpp
   cpu/thread_pool.cpp
   io/atomic_file.cpp
+  io/build_info.cpp
   io/npy.cpp
   io/png.cpp
   io/raw.cpp
@@ -44,6 +45,8 @@ add_library(volren STATIC
   frames/stereo.cpp
 )
 add_library(volren::volren ALIAS volren)
+set_source_files_properties(io/build_info.cpp PROPERTIES
+  COMPILE_DEFINITIONS VOLREN_VERSION="${PROJECT_VERSION}")
 target_include_directories(volren
   PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})

@@ -31,8 +31,9 @@ int public_rank(const std::string& name) {
       {"animation.hpp", kModel},  {"illumination.hpp", kModel}, {"image.hpp", kModel},
       {"image_ops.hpp", kModel},  {"limits.hpp", kModel},       {"phantom.hpp", kModel},
       {"volume_ops.hpp", kModel}, {"renderer.hpp", kRender},    {"io.hpp", kIo},
-      {"formats.hpp", kIo},       {"movie.hpp", kIo},           {"scene.hpp", kIo},
-      {"stereo.hpp", kFrames},    {"frames.hpp", kFrames},      {"volren.hpp", kFrontEnd},
+      {"formats.hpp", kIo},       {"movie.hpp", kIo},           {"build_info.hpp", kIo},
+      {"scene.hpp", kIo},         {"stereo.hpp", kFrames},      {"frames.hpp", kFrames},
+      {"volren.hpp", kFrontEnd},
   };
   const auto it = ranks.find(name);
   return it == ranks.end() ? -1 : it->second;

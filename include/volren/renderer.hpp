@@ -24,11 +24,23 @@ const char* to_string(Backend backend) noexcept;
 Backend parse_backend(std::string_view name, const std::string& argument = "backend");
 /// True when this build has the CUDA backend and a usable device exists.
 bool cuda_available();
+/// True when this build has the CUDA backend (whether or not a device exists).
+bool cuda_compiled() noexcept;
+/// The names of the usable CUDA devices, by ordinal; empty without the CUDA backend, a driver
+/// or a device.
+std::vector<std::string> cuda_device_names();
 
 /// The most CPU threads a renderer (or a sequence's finishing) may ask for: 4 x the hardware
 /// threads, at least 64 and at most 1024. More threads than that only add memory and
 /// scheduling; tens of thousands cannot be created at all.
 int max_cpu_threads() noexcept;
+
+/// How far one render call is: `done` of `total` pixels, counted once per pass (total =
+/// width x height x passes).
+struct RenderProgress {
+  std::int64_t done = 0;
+  std::int64_t total = 0;
+};
 
 struct RendererOptions {
   /// automatic: CUDA when a usable device exists, else CPU. The environment
@@ -37,6 +49,11 @@ struct RendererOptions {
   /// CPU worker threads, in [0, max_cpu_threads()]; 0 = all hardware threads.
   int threads = 0;
   int device = 0;  ///< CUDA device ordinal
+  /// Called during every render call, on the thread that called it: once with done = 0 before
+  /// the backend starts, then (CPU backend) as tiles of 16 x 16 pixels finish, at most once per
+  /// tile, and once with done = total when the image is complete. The CUDA backend reports the
+  /// start and the end only. `done` never decreases within a call. It must not throw.
+  std::function<void(const RenderProgress&)> progress{};
 };
 
 /// A problem that does not stop the render (negative absorption, NaN voxels
@@ -105,6 +122,7 @@ class Renderer {
  private:
   void warn(Warning w);
   std::unique_ptr<detail::BackendImpl> impl_;
+  std::function<void(const RenderProgress&)> progress_;
   std::function<void(const Warning&)> warning_handler_;
   std::vector<Warning> pending_warnings_;
   std::set<std::string> reported_;  ///< warnings already reported (each once per renderer)

@@ -3,6 +3,7 @@
 #pragma once
 
 #include "volren/animation.hpp"
+#include "volren/build_info.hpp"
 #include "volren/camera.hpp"
 #include "volren/config.hpp"
 #include "volren/error.hpp"

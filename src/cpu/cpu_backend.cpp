@@ -1,15 +1,18 @@
 // The CPU backend: the shared integrator over image tiles on a thread pool.
 #include <algorithm>
+#include <atomic>
+#include <cstdint>
 #include <cstdlib>
 #include <map>
 #include <string>
+#include <thread>
 
-#include "render/backend.hpp"
 #include "core/empty_space.hpp"
 #include "core/integrator.hpp"
-#include "render/occupancy_grid.hpp"
 #include "core/sampler.hpp"
 #include "cpu/thread_pool.hpp"
+#include "render/backend.hpp"
+#include "render/occupancy_grid.hpp"
 
 namespace volren::detail {
 namespace {
@@ -104,6 +107,7 @@ class CpuBackend final : public BackendImpl {
   void render(const PreparedScene& scene, Image& out) override {
     std::fill(out.rgba.begin(), out.rgba.end(), 0.0f);
     std::map<std::uint64_t, core::OccupancyData> used;
+    done_before_ = 0;
     for (const PreparedPass& pp : scene.passes) {
       core::PassParams params = pp.params;
       params.lights = pp.lights.data();
@@ -125,6 +129,7 @@ class CpuBackend final : public BackendImpl {
           render_pass(scene, params, make_sampler<std::uint8_t>(*pp.pass), iterator, out);
           break;
       }
+      done_before_ += static_cast<std::int64_t>(scene.width) * scene.height;
     }
     occupancy_ = std::move(used);  // keep the grids this frame used, drop the rest
   }
@@ -137,6 +142,12 @@ class CpuBackend final : public BackendImpl {
     const int tiles_x = (scene.width + kTile - 1) / kTile;
     const int tiles_y = (scene.height + kTile - 1) / kTile;
     const core::CameraParams cam = scene.camera;
+    // Progress is reported by the calling thread only, after each tile it renders, with the
+    // pixels every thread has finished: the caller's callback needs no locking.
+    const std::thread::id caller = std::this_thread::get_id();
+    const std::int64_t total = static_cast<std::int64_t>(scene.width) * scene.height *
+                               static_cast<std::int64_t>(scene.passes.size());
+    std::atomic<std::int64_t> done{0};
     pool_.parallel_for(static_cast<std::size_t>(tiles_x) * tiles_y, [&](std::size_t tile) {
       const int x0 = static_cast<int>(tile % tiles_x) * kTile;
       const int y0 = static_cast<int>(tile / tiles_x) * kTile;
@@ -145,10 +156,17 @@ class CpuBackend final : public BackendImpl {
 #if defined(VOLREN_CPU_X86_64_V3)
       if (use_v3_) {
         render_tile_v3(params, sampler, iterator, cam, x0, x1, y0, y1, out);
-        return;
+      } else {
+        render_tile_baseline(params, sampler, iterator, cam, x0, x1, y0, y1, out);
       }
-#endif
+#else
       render_tile_baseline(params, sampler, iterator, cam, x0, x1, y0, y1, out);
+#endif
+      if (scene.progress != nullptr) {
+        const std::int64_t pixels = static_cast<std::int64_t>(x1 - x0) * (y1 - y0);
+        const std::int64_t now = done.fetch_add(pixels, std::memory_order_relaxed) + pixels;
+        if (std::this_thread::get_id() == caller) (*scene.progress)({done_before_ + now, total});
+      }
     });
   }
 
@@ -168,6 +186,7 @@ class CpuBackend final : public BackendImpl {
   }
 
   cpu::ThreadPool pool_;
+  std::int64_t done_before_ = 0;  ///< pixels of the passes already rendered in this call
 #if defined(VOLREN_CPU_X86_64_V3)
   /// VOLREN_CPU_BASELINE=1 keeps the baseline x86-64 code (for measuring).
   bool use_v3_ = cpu_has_x86_64_v3() && std::getenv("VOLREN_CPU_BASELINE") == nullptr;

@@ -624,6 +624,15 @@ int cuda_device_count() noexcept {
   return count;
 }
 
+std::string cuda_device_name(int device) {
+  cudaDeviceProp prop{};
+  if (cudaGetDeviceProperties(&prop, device) != cudaSuccess) {
+    (void)cudaGetLastError();
+    return "";
+  }
+  return prop.name;
+}
+
 std::unique_ptr<BackendImpl> make_cuda_backend(int device) {
   const int count = cuda_device_count();
   if (device < 0 || device >= count) {

@@ -6,6 +6,7 @@
 // their own failures (device memory, runtime errors).
 #pragma once
 
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -30,6 +31,9 @@ struct PreparedScene {
   core::CameraParams camera{};
   int width = 0;
   int height = 0;
+  /// RendererOptions::progress, or null. The Renderer reports the start and the end of a call;
+  /// a backend may report between them, on the calling thread, with done increasing.
+  const std::function<void(const RenderProgress&)>* progress = nullptr;
 };
 
 class BackendImpl {
@@ -51,6 +55,8 @@ std::unique_ptr<BackendImpl> make_cpu_backend(int threads);
 std::unique_ptr<BackendImpl> make_cuda_backend(int device);
 /// Number of usable CUDA devices (0 when the driver or a device is missing).
 int cuda_device_count() noexcept;
+/// The name of CUDA device `device` (cudaGetDeviceProperties), "" when it cannot be read.
+std::string cuda_device_name(int device);
 #endif
 
 }  // namespace volren::detail

@@ -49,6 +49,23 @@ bool cuda_available() {
 #endif
 }
 
+bool cuda_compiled() noexcept {
+#if defined(VOLREN_HAVE_CUDA)
+  return true;
+#else
+  return false;
+#endif
+}
+
+std::vector<std::string> cuda_device_names() {
+  std::vector<std::string> names;
+#if defined(VOLREN_HAVE_CUDA)
+  const int count = detail::cuda_device_count();
+  for (int d = 0; d < count; ++d) names.push_back(detail::cuda_device_name(d));
+#endif
+  return names;
+}
+
 namespace {
 
 std::unique_ptr<detail::BackendImpl> make_backend(const RendererOptions& options) {
@@ -90,7 +107,8 @@ std::unique_ptr<detail::BackendImpl> make_backend(const RendererOptions& options
 
 }  // namespace
 
-Renderer::Renderer(RendererOptions options) : impl_(make_backend(options)) {}
+Renderer::Renderer(RendererOptions options)
+    : impl_(make_backend(options)), progress_(std::move(options.progress)) {}
 Renderer::~Renderer() = default;
 Renderer::Renderer(Renderer&&) noexcept = default;
 Renderer& Renderer::operator=(Renderer&&) noexcept = default;
@@ -107,16 +125,23 @@ Image Renderer::render(std::span<const Pass> passes, const Camera& camera, int w
 
 void Renderer::render_into(std::span<const Pass> passes, const Camera& camera, int width,
                            int height, Image& out) {
-  const detail::PreparedScene scene =
+  detail::PreparedScene scene =
       detail::prepare_scene(passes, camera, width, height, impl_->max_image_dimension(),
                             [this](Warning w) { warn(std::move(w)); });
+  const RenderProgress all{
+      0, static_cast<std::int64_t>(width) * height * static_cast<std::int64_t>(passes.size())};
   if (out.width != width || out.height != height ||
       out.rgba.size() != static_cast<std::size_t>(width) * height * 4) {
     check_host_allocation(static_cast<std::size_t>(width) * static_cast<std::size_t>(height),
                           4 * sizeof(float), "width x height");
     out = Image(width, height);
   }
+  if (progress_) {
+    scene.progress = &progress_;
+    progress_(all);
+  }
   impl_->render(scene, out);
+  if (progress_) progress_({all.total, all.total});
   detail::check_rendered_image(passes, out, [this](Warning w) { warn(std::move(w)); });
 }
 
