@@ -1,14 +1,32 @@
-// The renderer's progress callback for one render call.
+// A scene file without "image" (its size left to the caller, an error naming "image" when
+// rendered as it is) and the renderer's progress callback for one render call.
 #include <gtest/gtest.h>
 
 #include <cstdint>
+#include <functional>
+#include <string>
 #include <thread>
 #include <vector>
 
+#include "volren/error.hpp"
+#include "volren/frames.hpp"
 #include "volren/renderer.hpp"
+#include "volren/scene.hpp"
 #include "volren/volume.hpp"
 
 namespace {
+
+void expect_error(const std::function<void()>& fn, const std::string& argument,
+                  const std::string& part) {
+  try {
+    fn();
+    ADD_FAILURE() << "expected volren::Error naming " << argument;
+  } catch (const volren::Error& e) {
+    EXPECT_EQ(e.category(), volren::ErrorCategory::invalid_argument) << e.what();
+    EXPECT_EQ(e.argument(), argument) << e.what();
+    EXPECT_NE(std::string(e.what()).find(part), std::string::npos) << e.what();
+  }
+}
 
 /// A small volume with structure, so that rays do work.
 volren::Volume ramp(float scale) {
@@ -16,6 +34,29 @@ volren::Volume ramp(float scale) {
   std::vector<float> v(nx * ny * nz);
   for (std::size_t i = 0; i < v.size(); ++i) v[i] = scale * static_cast<float>(i % 7) / 7.0f;
   return volren::Volume::from_vector({nx, ny, nz}, v);
+}
+
+// --- A scene without "image" ---
+
+TEST(SceneImage, MissingImageLeavesTheSizeToTheCaller) {
+  const std::string text =
+      R"({"volumes": {"c": {"constant": 1}}, "passes": [{"emission": "c", "absorption": "c"}]})";
+  volren::Scene s = volren::parse_scene(text, ".");
+  EXPECT_EQ(s.width, 0);
+  EXPECT_EQ(s.height, 0);
+  // Written without "image", and read back the same.
+  const std::string written = volren::scene_to_json(s);
+  EXPECT_EQ(written.find("\"image\""), std::string::npos) << written;
+  EXPECT_EQ(volren::parse_scene(written, ".").width, 0);
+  volren::RendererOptions options;
+  options.backend = volren::Backend::cpu;
+  volren::Renderer renderer(options);
+  expect_error([&] { (void)volren::render_frame(renderer, s); }, "image", "no image size");
+  s.width = 5;
+  s.height = 4;
+  const volren::Image img = volren::render_frame(renderer, s);
+  EXPECT_EQ(img.width, 5);
+  EXPECT_EQ(img.height, 4);
 }
 
 // --- Progress of one render ---

@@ -321,7 +321,8 @@ TEST_F(SceneErrors, VolumeReferencesAndRequiredKeys) {
                   "passes[1].gradient.z", "none");
   expect_error_at(scene_with(R"("illumination": "hg"})", R"("illumination": "hgg"})"),
                   "passes[0].illumination");
-  expect_error_at(scene_with(R"("image": {"width": 8, "height": 6},)", ""), "image", "missing");
+  // A scene without "image" parses (SceneImage.MissingImageLeavesTheSizeToTheCaller); one with
+  // an "image" needs both sizes.
   expect_error_at(scene_with(R"("width": 8, )", ""), "image.width", "missing");
   expect_error_at(scene_with(R"("dims": [4, 3, 2], )", ""), "volumes.brain.dims", "missing");
   expect_error_at(R"({"image": {"width": 8, "height": 6}, "volumes": {}, "passes": []})", "passes",

@@ -27,6 +27,10 @@ int frame_count(const Scene& scene);
 /// Width of one frame: 2 W for side-by-side stereo, else W.
 int frame_width(const Scene& scene);
 
+/// Error(invalid_argument, "image") when `scene` has no image size (0 x 0: a scene file without
+/// "image" whose size no front end set). render_frame and render_file call it first.
+void require_image_size(const Scene& scene);
+
 /// Frame `frame` of `scene` as rendered (linear, not finished): keyframed passes and camera when
 /// the scene is animated, the stereo pair composed when it has "stereo". Errors of an animated
 /// scene name the frame ("frame 12: ...").
@@ -177,6 +181,12 @@ struct RenderFileReport {
   /// because they come after its end and it rendered to the scene's last frame.
   std::vector<std::filesystem::path> removed;
 };
+
+/// The output `volren render` writes when it is given none (docs/animation.md): the scene
+/// file's name with its extension replaced, in the current directory: NAME.png for a still,
+/// NAME.mp4 for an animated scene, or NAME_%04d.png when this build has no MP4 support.
+std::filesystem::path default_output_path(const std::filesystem::path& scene_file,
+                                          const Scene& scene);
 
 /// Renders `scene` into `path`: an image (.npy, .png) of one frame, or a movie (.mp4, a PNG
 /// pattern) of an animated scene's frames. The target is checked first (its directory exists

@@ -122,9 +122,16 @@ OutputKind output_kind(const fs::path& out) {
                   "pattern such as frames_%04d.png (animated scenes)");
 }
 
+fs::path default_output_path(const fs::path& scene_file, const Scene& scene) {
+  const std::string stem = scene_file.stem().string();
+  if (!scene.animation) return stem + ".png";
+  return MovieWriter::mp4_supported() ? stem + ".mp4" : stem + "_%04d.png";
+}
+
 RenderFileReport render_file(Renderer& renderer, const Scene& scene, const fs::path& out,
                              const RenderFileOptions& options) {
   RenderFileReport report;
+  require_image_size(scene);
   // Checked before the (possibly long) render; the writers still report anything else.
   report.kind = output_kind(out);
   report.total_frames = frame_count(scene);

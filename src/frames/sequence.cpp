@@ -123,7 +123,16 @@ int frame_width(const Scene& scene) {
                                                                         : scene.width;
 }
 
+void require_image_size(const Scene& scene) {
+  if (scene.width == 0 && scene.height == 0) {
+    fail("image",
+         "the scene gives no image size: add \"image\": {\"width\": W, \"height\": H} "
+         "(docs/parameters.md)");
+  }
+}
+
 void render_frame_into(Renderer& renderer, const Scene& scene, int frame, Image& out) {
+  require_image_size(scene);
   if (frame < 0 || frame >= frame_count(scene)) {
     fail("frame", "must be in [0, " + std::to_string(frame_count(scene)) + ") (frames are " +
                       "0-based), got " + std::to_string(frame));

@@ -521,13 +521,17 @@ Scene build(const json& root, const fs::path& base_dir) {
               "animation", "output", "variants"});
   Scene scene;
 
-  const json& image = object_at(require(root, "", "image"), "image");
-  check_keys(image, "image", {"width", "height"});
-  constexpr std::int64_t max_size = std::numeric_limits<int>::max();
-  scene.width =
-      static_cast<int>(integer(require(image, "image", "width"), "image.width", 1, max_size));
-  scene.height =
-      static_cast<int>(integer(require(image, "image", "height"), "image.height", 1, max_size));
+  // Without "image" the size stays 0 x 0, for a front end to set (volren render --width
+  // --height); rendering such a scene is an error naming "image" (require_image_size).
+  if (const json* v = find(root, "image")) {
+    const json& image = object_at(*v, "image");
+    check_keys(image, "image", {"width", "height"});
+    constexpr std::int64_t max_size = std::numeric_limits<int>::max();
+    scene.width =
+        static_cast<int>(integer(require(image, "image", "width"), "image.width", 1, max_size));
+    scene.height =
+        static_cast<int>(integer(require(image, "image", "height"), "image.height", 1, max_size));
+  }
 
   if (const json* v = find(root, "backend")) {
     scene.backend = parse_backend(string_at(*v, "backend"), "backend");

@@ -239,10 +239,12 @@ class Writer {
 
   Value scene() const {
     Value root = Value::object();
-    Value image = Value::object();
-    image.add("width", integer(s_.width));
-    image.add("height", integer(s_.height));
-    root.add("image", std::move(image));
+    if (s_.width != 0 || s_.height != 0) {  // 0 x 0: a scene read without "image"
+      Value image = Value::object();
+      image.add("width", integer(s_.width));
+      image.add("height", integer(s_.height));
+      root.add("image", std::move(image));
+    }
     root.add("backend", str(to_string(s_.backend), "backend"));
     root.add("camera", camera());
 
