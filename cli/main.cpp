@@ -1,10 +1,13 @@
 // `volren`: the command-line front end -- a thin layer over the C++ API.
 //
-//   volren render SCENE.json -o OUT.npy|.png|.mp4|frames_%04d.png [--frames A:B] [--quiet] ...
+//   volren render SCENE.json [-o OUT.npy|.png|.mp4|frames_%04d.png] [--frames A:B] [--view V]
+//                [--azimuth A --elevation E] [--eye X Y Z [--up X Y Z]] [--quiet] ...
 //                                              (cli/render_command.cpp)
 //   volren phantom OUTPREFIX|OUT.h5 [--size X Y Z] [--seed N]
 //   volren info FILE [--dataset NAME]          (cli/commands_io.cpp)
 //   volren lut OUT.h5|OUT.nrrd|OUT.raw [--size N] [--g G] [--convention original|physical]
+//
+//   volren --version                           (backends, CUDA devices, formats, movies)
 //
 // Exit codes: 0 success; 2 bad input (usage, invalid_argument, io); 1 anything else.
 #include <CLI/CLI.hpp>
@@ -25,6 +28,7 @@
 
 #include "commands_io.hpp"
 #include "render_command.hpp"
+#include "volren/build_info.hpp"
 #include "volren/error.hpp"
 #include "volren/illumination.hpp"
 #include "volren/io.hpp"
@@ -140,7 +144,11 @@ int exit_code_for(volren::ErrorCategory category) {
 
 int run(int argc, char** argv) {
   CLI::App app{"volren: GPU-accelerated direct volume renderer", "volren"};
-  app.set_version_flag("--version", std::string("volren ") + VOLREN_VERSION);
+  // The backends (with the CUDA devices), formats and movie support of this build, through the
+  // library; asked only when the flag is given.
+  app.set_version_flag(
+      "--version", [] { return volren::to_string(volren::build_info()); },
+      "Print the version, backends, CUDA devices, formats and movie support");
   app.require_subcommand(1);
 
   const volren_cli::RenderCommand render_command(app);  // cli/render_command.cpp
@@ -170,11 +178,36 @@ int run(int argc, char** argv) {
                     "(default: VOLREN_MAX_MEMORY, else the physical memory)");
   }
 
+  // CLI11 reads a word that names no subcommand as a stray argument and reports that a
+  // subcommand is required; say which word it was instead. Options before the subcommand are
+  // only --help and --version, which take no value, so the first other word is the subcommand.
+  std::string names;
+  std::vector<std::string> known;
+  for (const CLI::App* sub : app.get_subcommands([](CLI::App*) { return true; })) {
+    names += (names.empty() ? "" : ", ") + sub->get_name();
+    known.push_back(sub->get_name());
+  }
+  for (int i = 1; i < argc; ++i) {
+    const std::string word = argv[i];
+    if (word.empty() || word[0] == '-') continue;
+    if (std::find(known.begin(), known.end(), word) == known.end()) {
+      std::cerr << "volren: error: unknown subcommand '" << word << "' (expected one of: " << names
+                << ")\n"
+                << "Run 'volren --help' for usage.\n";
+      return kExitBadInput;
+    }
+    break;
+  }
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     if (e.get_exit_code() == static_cast<int>(CLI::ExitCodes::Success)) return app.exit(e);
-    std::cerr << "volren: error: " << e.what() << "\n"
+    std::string what = e.what();
+    if (what == "A subcommand is required") {
+      what = "a subcommand is required (one of: " + names + ")";
+    }
+    std::cerr << "volren: error: " << what << "\n"
               << "Run 'volren --help' or 'volren <command> --help' for usage.\n";
     return kExitBadInput;
   }

@@ -3,12 +3,15 @@
 // stereo, sequence normalization and the writers.
 #include "render_command.hpp"
 
+#include <unistd.h>
+
 #include <algorithm>
 #include <filesystem>
 #include <iostream>
 #include <limits>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "terminal.hpp"
 #include "volren/error.hpp"
@@ -31,6 +34,12 @@ struct RenderCommand::Args {
   int device = 0;
   std::optional<int> width;
   std::optional<int> height;
+  std::string view;
+  std::optional<double> azimuth;
+  std::optional<double> elevation;
+  std::optional<float> distance;
+  std::vector<float> eye;
+  std::vector<float> up;
   bool verbose = false;
   bool quiet = false;
   std::string frames;  ///< "A:B", half-open, 0-based
@@ -74,7 +83,8 @@ auto with_flag_names(F&& call) {
   try {
     return call();
   } catch (const Error& e) {
-    for (const char* name : {"output", "frames", "frame", "threads"}) {
+    for (const char* name :
+         {"output", "frames", "frame", "threads", "azimuth", "elevation", "eye", "up"}) {
       if (e.argument() == name) throw Error(e.category(), std::string("--") + name, e.rule());
     }
     throw;
@@ -109,6 +119,44 @@ std::string kept_text(const volren::RenderFileReport& r, const fs::path& out) {
   }
   if (!r.removed.empty()) text += "; " + removed_text(r);
   return text;
+}
+
+/// --view, --azimuth/--elevation, --eye/--up and --distance replace the scene's camera
+/// orientation (and distance) through the Camera calls scene files use.
+template <class Args>
+void apply_camera_flags(const Args& args, volren::Scene& scene) {
+  const bool orientation =
+      !args.view.empty() || args.azimuth || args.elevation || !args.eye.empty();
+  const char* flag = !args.view.empty() ? "--view"
+                     : args.azimuth     ? "--azimuth"
+                     : args.elevation   ? "--elevation"
+                                        : "--eye";
+  if (scene.animation && orientation && !scene.animation->camera.rotation.empty()) {
+    throw Error(ErrorCategory::invalid_argument, flag,
+                "the scene's animation keys the camera's orientation "
+                "(animation.camera_keyframes), which replaces it on every frame");
+  }
+  if (scene.animation && (args.distance || !args.eye.empty()) &&
+      !scene.animation->camera.distance.empty()) {
+    throw Error(ErrorCategory::invalid_argument, args.distance ? "--distance" : "--eye",
+                "the scene's animation keys the camera's distance "
+                "(animation.camera_keyframes), which replaces it on every frame");
+  }
+  volren::Camera& camera = scene.camera;
+  if (args.distance) camera.distance = *args.distance;
+  if (!args.view.empty()) camera.set_view(volren::parse_camera_view(args.view, "--view"));
+  if (args.azimuth || args.elevation) {
+    with_flag_names(
+        [&] { camera.orbit(args.azimuth.value_or(0.0), args.elevation.value_or(0.0)); });
+  }
+  if (!args.eye.empty()) {
+    const volren::Vec3 eye{args.eye.at(0), args.eye.at(1), args.eye.at(2)};
+    const volren::Vec3 up = args.up.empty()
+                                ? volren::Vec3{0.0f, -1.0f, 0.0f}
+                                : volren::Vec3{args.up.at(0), args.up.at(1), args.up.at(2)};
+    with_flag_names([&] { camera.look_at(eye, {0.0f, 0.0f, 0.0f}, up); });
+  }
+  with_flag_names([&] { camera.validate(); });
 }
 
 void print_verbose(const volren::Renderer& renderer, const volren::Scene& scene,
@@ -155,12 +203,13 @@ RenderCommand::RenderCommand(CLI::App& app) : args_(std::make_unique<Args>()) {
       "Render a JSON scene file (SPEC §14): an image, or a movie when the scene is animated "
       "(docs/animation.md)");
   command_->add_option("scene", a.scene, "Scene file (JSON)")->required();
-  command_
-      ->add_option("-o,--output", a.output,
-                   "Output: .npy (float32 H x W x 4, RGBA, linear), .png (8-bit RGB after the "
-                   "scene's \"output\" options; normalized by default); for animated scenes "
-                   ".mp4 (H.264) or a PNG pattern such as frames_%04d.png")
-      ->required();
+  command_->add_option(
+      "-o,--output", a.output,
+      "Output: .npy (float32 H x W x 4, RGBA, linear), .png (8-bit RGB after the "
+      "scene's \"output\" options; normalized by default); for animated scenes "
+      ".mp4 (H.264) or a PNG pattern such as frames_%04d.png. Default: the scene "
+      "file's name in the current directory, as NAME.png, or for an animated scene "
+      "NAME.mp4 (NAME_%04d.png in a build without MP4)");
   command_->add_option("--backend", a.backend, "auto | cpu | cuda; overrides the scene's backend")
       ->check(CLI::IsMember({"auto", "cpu", "cuda"}));
   command_
@@ -174,6 +223,34 @@ RenderCommand::RenderCommand(CLI::App& app) : args_(std::make_unique<Args>()) {
       ->check(CLI::Range(1, kIntMax));
   command_->add_option("--height", a.height, "Image height in pixels (overrides the scene)")
       ->check(CLI::Range(1, kIntMax));
+  CLI::Option* view =
+      command_
+          ->add_option("--view", a.view,
+                       "Camera orientation by name: front, back, left, right, top, bottom "
+                       "(docs/conventions.md); replaces the scene's")
+          ->check(CLI::IsMember({"front", "back", "left", "right", "top", "bottom"}));
+  CLI::Option* azimuth = command_->add_option(
+      "--azimuth", a.azimuth,
+      "Camera azimuth in degrees about the vertical axis, from the front view (90 = right, "
+      "-90 = left, 180 = back); replaces the scene's orientation");
+  CLI::Option* elevation = command_->add_option(
+      "--elevation", a.elevation,
+      "Camera elevation in degrees, -90..90 (90 = top); with --azimuth (default 0)");
+  CLI::Option* eye = command_
+                         ->add_option("--eye", a.eye,
+                                      "Camera eye X Y Z, looking at the box centre; sets the "
+                                      "distance to |eye| and replaces the scene's orientation")
+                         ->expected(3);
+  CLI::Option* up =
+      command_
+          ->add_option("--up", a.up,
+                       "With --eye: the world direction X Y Z shown upwards (default 0 -1 0)")
+          ->expected(3);
+  CLI::Option* distance = command_->add_option(
+      "--distance", a.distance, "Camera distance from the box centre (overrides the scene)");
+  view->excludes(azimuth)->excludes(elevation)->excludes(eye);
+  eye->excludes(azimuth)->excludes(elevation)->excludes(distance);
+  up->needs(eye);
   command_->add_option("--frames", a.frames,
                        "Animated scenes: render frames A:B only (0-based, B excluded; A: and :B "
                        "allowed)");
@@ -197,23 +274,29 @@ bool RenderCommand::selected() const { return command_->parsed(); }
 
 int RenderCommand::run() const {
   const Args& args = *args_;
-  const fs::path out = args.output;
-  const volren::OutputKind kind = with_flag_names([&] { return volren::output_kind(out); });
-  const bool movie = kind == volren::OutputKind::mp4 || kind == volren::OutputKind::png_sequence;
-  if (!args.frames.empty() && !movie) {
-    throw Error(ErrorCategory::invalid_argument, "--frames",
-                "selects movie frames; for one frame of an image output use --frame N");
+  // An output given is checked before the scene is loaded (which may read large volumes); the
+  // default one depends on the scene.
+  if (!args.output.empty()) {
+    (void)with_flag_names([&] { return volren::output_kind(args.output); });
   }
   const auto note = [&](const std::string& text) {
     if (!args.quiet) std::cerr << "volren: note: " << text << "\n";
   };
 
+  const bool tty = !args.quiet && ::isatty(STDERR_FILENO) == 1;
+  ProgressBar bar(tty);
+  bool still = false;  // known once the output is: a still's progress is its one render's
   const volren::SceneFile file = volren::SceneFile::load(args.scene);
   volren::RendererOptions options;
   options.backend =
       args.backend.empty() ? file.backend() : volren::parse_backend(args.backend, "--backend");
   options.threads = args.threads;
   options.device = args.device;
+  if (tty) {
+    options.progress = [&](const volren::RenderProgress& p) {
+      if (still) bar.show_render(p);
+    };
+  }
   volren::Renderer renderer = with_flag_names([&] { return volren::Renderer(options); });
   renderer.set_warning_handler(
       [](const volren::Warning& w) { std::cerr << "volren: warning: " << w.message << "\n"; });
@@ -232,15 +315,38 @@ int RenderCommand::run() const {
   for (const std::string& w : scene.warnings) std::cerr << "volren: warning: " << w << "\n";
   if (args.width) scene.width = *args.width;
   if (args.height) scene.height = *args.height;
+  if (scene.width == 0 || scene.height == 0) {
+    // A scene without "image" leaves the size to the command line.
+    throw Error(ErrorCategory::invalid_argument, scene.width == 0 ? "--width" : "--height",
+                "the scene has no \"image\" size; give --width and --height (or the scene's "
+                "\"image\": {\"width\": W, \"height\": H})");
+  }
+  apply_camera_flags(args, scene);
+
+  const bool defaulted = args.output.empty();
+  const fs::path out =
+      defaulted ? volren::default_output_path(args.scene, scene) : fs::path(args.output);
+  const volren::OutputKind kind = with_flag_names([&] { return volren::output_kind(out); });
+  const bool movie = kind == volren::OutputKind::mp4 || kind == volren::OutputKind::png_sequence;
+  still = !movie;
+  if (!args.frames.empty() && !scene.animation) {
+    throw Error(ErrorCategory::invalid_argument, "--frames",
+                "the scene has no \"animation\" (docs/animation.md), so it has no frames to "
+                "select; it renders one image (-o OUT.png or OUT.npy)");
+  }
+  if (!args.frames.empty() && !movie) {
+    throw Error(ErrorCategory::invalid_argument, "--frames",
+                "selects frames of a movie output (.mp4 or frames_%04d.png); for one frame of "
+                "the animation as an image use --frame N");
+  }
 
   volren::RenderFileOptions render;
   render.frame = args.frame.value_or(0);
-  if (!args.frames.empty() && scene.animation) {
+  if (!args.frames.empty()) {
     std::tie(render.sequence.first, render.sequence.last) =
         frame_range(args.frames, scene.animation->frames);
   }
   render.sequence.note = note;
-  ProgressBar bar(!args.quiet && ::isatty(STDERR_FILENO) == 1);
   render.sequence.progress = [&](const volren::SequenceProgress& p) { bar.show(p); };
   render.sequence.cancelled = [] { return SignalHandlers::received() != 0; };
 
@@ -257,7 +363,11 @@ int RenderCommand::run() const {
     return 128 + SignalHandlers::received();
   }
   if (!report.removed.empty()) note(removed_text(report));
-  if (args.verbose) print_verbose(renderer, scene, report);
+  if (args.verbose) {
+    print_verbose(renderer, scene, report);
+  } else if (defaulted && !args.quiet) {
+    std::cerr << "volren: wrote " << out.string() << "\n";
+  }
   return 0;
 }
 

@@ -2,6 +2,7 @@
 #include "terminal.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <csignal>
 #include <cstdio>
@@ -51,6 +52,32 @@ void ProgressBar::show(const volren::SequenceProgress& p) {
   char line[200];
   std::snprintf(line, sizeof line, "\rvolren: %-9s [%s] %d/%d frames  %.2f fps  ETA %s  ", p.phase,
                 bar.c_str(), p.done, p.total, fps, clock_text(eta).c_str());
+  std::cerr << line << std::flush;
+  drawn_ = true;
+}
+
+void ProgressBar::show_render(const volren::RenderProgress& p) {
+  if (!enabled_ || p.total < 1) return;
+  const double now =
+      std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+  if (render_start_ < 0.0 || p.done == 0) {
+    if (render_start_ < 0.0) render_start_ = now;  // stereo's second eye keeps the first's clock
+    if (p.done == 0) return;
+  }
+  const double elapsed = now - render_start_;
+  const bool complete = p.done >= p.total;
+  if (elapsed < kStillDelay || (!complete && drawn_ && now - render_drawn_ < 0.1)) return;
+  render_drawn_ = now;
+  const double fraction = static_cast<double>(p.done) / static_cast<double>(p.total);
+  const double per_second = elapsed > 0.0 ? fraction / elapsed : 0.0;
+  const double eta = per_second > 0.0 ? (1.0 - fraction) / per_second : 0.0;
+  constexpr int kBar = 30;
+  const int filled = static_cast<int>(kBar * fraction);
+  std::string bar(static_cast<std::size_t>(filled), '#');
+  bar.append(static_cast<std::size_t>(kBar - filled), '.');
+  char line[200];
+  std::snprintf(line, sizeof line, "\rvolren: rendering [%s] %3d%%  ETA %s  ", bar.c_str(),
+                static_cast<int>(100.0 * fraction), clock_text(eta).c_str());
   std::cerr << line << std::flush;
   drawn_ = true;
 }
