@@ -25,10 +25,12 @@ add_library(volren STATIC
   cpu/cpu_backend.cpp
   cpu/thread_pool.cpp
   io/atomic_file.cpp
+  io/build_info.cpp
   io/npy.cpp
   io/png.cpp
   io/raw.cpp
   io/scene.cpp
+  io/scene_camera.cpp
   io/scene_file.cpp
   io/scene_writer.cpp
   io/json_text.cpp
@@ -44,6 +46,8 @@ add_library(volren STATIC
 )
 add_library(volren::volren ALIAS volren)
 target_compile_features(volren PUBLIC cxx_std_20)
+set_source_files_properties(io/build_info.cpp PROPERTIES
+  COMPILE_DEFINITIONS VOLREN_VERSION="${PROJECT_VERSION}")
 target_include_directories(volren
   PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
          $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
