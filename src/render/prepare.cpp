@@ -72,6 +72,34 @@ void check_voxels(const Volume& v, const std::string& argument, bool allow_nonfi
   warn({"nonfinite_voxels", argument + ": " + what});
 }
 
+// Every pass is drawn in a box whose x half-extent is 1 (SPEC §2), so passes whose volumes
+// span different physical extents (element_size * dims of E) are stretched onto each other; a
+// squashed channel would otherwise go unnoticed.
+void warn_extent_mismatch(std::span<const Pass> passes, const std::function<void(Warning)>& warn) {
+  if (passes.size() < 2) return;
+  const auto extent = [](const Pass& p) {
+    const Dims n = p.emission->dims();
+    return Vec3{p.element_size.x * static_cast<float>(n.x),
+                p.element_size.y * static_cast<float>(n.y),
+                p.element_size.z * static_cast<float>(n.z)};
+  };
+  const auto text = [](const Vec3& e) { return num(e.x) + " x " + num(e.y) + " x " + num(e.z); };
+  const Vec3 first = extent(passes[0]);
+  const auto same = [](float a, float b) {
+    return std::abs(a - b) <= 1e-4f * std::max(std::abs(a), std::abs(b));
+  };
+  for (std::size_t i = 1; i < passes.size(); ++i) {
+    const Vec3 e = extent(passes[i]);
+    if (same(e.x, first.x) && same(e.y, first.y) && same(e.z, first.z)) continue;
+    warn({"extent_mismatch",
+          "passes[0] spans " + text(first) + " and passes[" + std::to_string(i) + "] spans " +
+              text(e) +
+              " (element_size * emission dims, x y z); every pass is drawn in a box of x "
+              "half-extent 1, so they are stretched onto each other: give each pass the "
+              "element_size of its data"});
+  }
+}
+
 }  // namespace
 
 PreparedScene prepare_scene(std::span<const Pass> passes, const Camera& camera, int width,
@@ -236,6 +264,7 @@ PreparedScene prepare_scene(std::span<const Pass> passes, const Camera& camera, 
     p.illuminate = illuminate;
     scene.passes.push_back(std::move(pp));
   }
+  warn_extent_mismatch(passes, warn);
   return scene;
 }
 
