@@ -327,8 +327,8 @@ TEST(FormatsHdf5, UnsupportedTypesAndShapes) {
                {p.string(), "compound"});
   expect_error([&] { volren::read_hdf5(p, "/scalar"); }, ErrorCategory::unsupported,
                {p.string(), "scalar"});
-  expect_error([&] { volren::read_hdf5(p, "/four_d"); }, ErrorCategory::unsupported,
-               {p.string(), "(2, 2, 3, 4)", "at most 3 axes"});
+  expect_error([&] { volren::read_hdf5(p, "/four_d"); }, ErrorCategory::invalid_argument,
+               {p.string(), "(2, 2, 3, 4)", "\"index\": [0..1]"});
 }
 
 TEST(FormatsHdf5, TruncatedFileIsAnErrorNotACrash) {

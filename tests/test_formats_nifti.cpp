@@ -225,8 +225,11 @@ TEST_F(FormatsNiftiTool, HeaderClaimingFourDimensionsIsRejected) {
   write_nifti_c<float>(dir_ / "src.nii", {});
   run("-mod_hdr -mod_field dim '4 5 3 4 2 1 1 1' -prefix " + q("4d.nii") + " -infiles " +
       q("src.nii"));
-  expect_error([&] { volren::read_nifti(dir_ / "4d.nii"); }, ErrorCategory::unsupported,
-               {(dir_ / "4d.nii").string(), "4 dimensions", "5 3 4 2"});
+  // The header now claims two time points of the data written for one.
+  volren::VolumePick pick;
+  pick.time = 1;
+  expect_error([&] { volren::read_nifti(dir_ / "4d.nii", pick); }, ErrorCategory::io,
+               {(dir_ / "4d.nii").string(), "claims 5x3x4x2x1 float32"});
 }
 
 // ---- errors --------------------------------------------------------------------------------
@@ -241,8 +244,11 @@ TEST(FormatsNifti, MissingGarbageFourDAndComplex) {
   NiftiSpec four;
   four.extra_dim = 2;
   write_nifti_c<float>(dir / "4d.nii", four);
-  expect_error([&] { volren::read_nifti(dir / "4d.nii"); }, ErrorCategory::unsupported,
-               {(dir / "4d.nii").string(), "only 3-D"});
+  expect_error([&] { volren::read_nifti(dir / "4d.nii"); }, ErrorCategory::invalid_argument,
+               {(dir / "4d.nii").string(), "2 time points", "\"time\": 0..1"});
+  volren::VolumePick second;
+  second.time = 1;
+  expect_coded<float>(volren::read_nifti(dir / "4d.nii", second).volume, kDims);
   NiftiSpec complex;
   complex.datatype = DT_COMPLEX64;
   write_nifti_c<float>(dir / "complex.nii", complex);

@@ -316,16 +316,22 @@ TEST(FormatsTiff, PagesMustMatch) {
                {"page 1", "int16", "uint16"});
 }
 
-TEST(FormatsTiff, UnsupportedPagesAndHyperstacks) {
+TEST(FormatsTiff, UnsupportedPagesAndUnpickedHyperstacks) {
   ScratchDir dir;
+  // Files of several volumes need a pick (test_formats_picks.cpp reads each one).
   write_stack<std::uint8_t>(dir / "rgb.tif", 1, {8, SAMPLEFORMAT_UINT, 3}, {});
-  expect_error([&] { volren::read_tiff_stack(dir / "rgb.tif"); }, ErrorCategory::unsupported,
-               {(dir / "rgb.tif").string(), "3 samples per pixel"});
+  expect_error([&] { volren::read_tiff_stack(dir / "rgb.tif"); }, ErrorCategory::invalid_argument,
+               {(dir / "rgb.tif").string(), "3 samples per pixel", "\"channel\": 0..2"});
   StackSpec hyper;
   hyper.description = "ImageJ=1.53t\nimages=4\nchannels=2\nslices=2\nhyperstack=true\n";
   write_stack<std::uint8_t>(dir / "hyper.tif", 4, {8}, hyper);
-  expect_error([&] { volren::read_tiff_stack(dir / "hyper.tif"); }, ErrorCategory::unsupported,
-               {(dir / "hyper.tif").string(), "2 channels"});
+  expect_error([&] { volren::read_tiff_stack(dir / "hyper.tif"); }, ErrorCategory::invalid_argument,
+               {(dir / "hyper.tif").string(), "2 channels", "\"channel\": 0..1"});
+  StackSpec odd;
+  odd.description = "ImageJ=1.53t\nimages=4\nchannels=2\nslices=3\nhyperstack=true\n";
+  write_stack<std::uint8_t>(dir / "odd.tif", 4, {8}, odd);
+  expect_error([&] { volren::read_tiff_stack(dir / "odd.tif"); }, ErrorCategory::invalid_argument,
+               {"channels=2, slices=3, frames=1 (6 images) but images=4"});
   StackSpec big;
   big.description = "ImageJ=1.53t\nimages=400\nslices=400\n";
   write_stack<std::uint8_t>(dir / "imagej_big.tif", 1, {8}, big);

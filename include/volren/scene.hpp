@@ -19,6 +19,7 @@
 
 #include "volren/animation.hpp"
 #include "volren/camera.hpp"
+#include "volren/formats.hpp"
 #include "volren/image_ops.hpp"
 #include "volren/io.hpp"
 #include "volren/pass.hpp"
@@ -79,6 +80,9 @@ struct FileSource {
   /// HDF5 only: the dataset read (the file's only one when the scene names none).
   std::string dataset;
   std::optional<Dims> dims;
+  /// "channel", "time" (TIFF, NIfTI), "index" (HDF5): which volume of the file
+  /// (VolumePick; first_when_unset is never set here).
+  VolumePick pick;
   friend bool operator==(const FileSource&, const FileSource&) = default;
 };
 

@@ -455,20 +455,31 @@ std::uint64_t check_storage(hid_t dataset, const fs::path& path, const std::stri
   }
 }
 
+// The part of a dataset read: everything (file_space invalid), or one (nz, ny, nx) block of a
+// dataset with more axes, selected in file_space, with memory_space its 3-D shape.
+struct Selection {
+  Id file_space;
+  Id memory_space;
+};
+
 template <class T>
 Volume read_samples(hid_t dataset, hid_t memory_type, const fs::path& path, Dims dims,
-                    const std::string& name, std::uint64_t chunk_bytes) {
+                    const std::string& name, std::uint64_t chunk_bytes,
+                    const Selection& selection) {
   io_detail::Samples<T> data = io_detail::allocate_samples<T>(path, dims.count());
   // libhdf5 decodes one chunk at a time into a buffer of its own.
   HostMemoryReservation chunk(static_cast<std::size_t>(chunk_bytes), path.string());
-  if (H5Dread(dataset, memory_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data.begin()) < 0) {
+  const bool part = selection.file_space.valid();
+  if (H5Dread(dataset, memory_type, part ? selection.memory_space.get() : H5S_ALL,
+              part ? selection.file_space.get() : H5S_ALL, H5P_DEFAULT, data.begin()) < 0) {
     fail_hdf5(path, "cannot read dataset \"" + name + "\" (file truncated or corrupt?)");
   }
   chunk.release();
   return data.to_volume(dims);
 }
 
-LoadedVolume read_dataset(hid_t file, const fs::path& path, const std::string& dataset_name) {
+LoadedVolume read_dataset(hid_t file, const fs::path& path, const std::string& dataset_name,
+                          const VolumePick& pick) {
   if (dataset_name.empty()) {
     fail(ErrorCategory::invalid_argument, path,
          "no dataset name given; datasets in the file: " + names_text(datasets_in(file)));
@@ -486,25 +497,86 @@ LoadedVolume read_dataset(hid_t file, const fs::path& path, const std::string& d
   if (rank < 1 || rank > H5S_MAX_RANK) fail_hdf5(path, "cannot get the rank of " + what);
   std::vector<hsize_t> shape(static_cast<std::size_t>(rank));
   H5Sget_simple_extent_dims(space.get(), shape.data(), nullptr);
-  // Shape (nz, ny, nx); extra leading axes are allowed only with extent 1.
+  // Shape (..., nz, ny, nx); each leading axis is picked by an entry of pick.index.
   std::string shape_text;
   for (hsize_t s : shape) io_detail::append_item(shape_text, ", ", std::to_string(s));
-  for (int i = 0; i + 3 < rank; ++i) {
-    if (shape[static_cast<std::size_t>(i)] != 1) {
-      fail(ErrorCategory::unsupported, path,
-           what + " has shape (" + shape_text + "); expected at most 3 axes (nz, ny, nx)");
-    }
-  }
   const auto axis = [&](int from_end) -> std::size_t {
     return from_end < rank ? static_cast<std::size_t>(shape[rank - 1 - from_end]) : 1;
   };
   const Dims dims = io_detail::checked_dims(path, axis(0), axis(1), axis(2));
+  LoadedVolume out;
+  FileLayout& layout = out.layout;
+  layout.kind = "HDF5";
+  const int extra = std::max(0, rank - 3);
+  for (int i = 0; i < rank; ++i) {
+    const int from_end = rank - 1 - i;
+    layout.shape.push_back({from_end == 0   ? "x"
+                            : from_end == 1 ? "y"
+                            : from_end == 2 ? "z"
+                                            : "axis" + std::to_string(i),
+                            static_cast<std::size_t>(shape[static_cast<std::size_t>(i)])});
+  }
+  for (int i = 0; i < extra; ++i) {
+    layout.extra_axes.push_back(static_cast<std::size_t>(shape[static_cast<std::size_t>(i)]));
+  }
+  if (pick.channel || pick.time) {
+    throw Error(ErrorCategory::invalid_argument, pick.channel ? "channel" : "time",
+                path.string() +
+                    ": HDF5 datasets are picked by \"index\" (one entry per axis "
+                    "before nz, ny, nx), not \"channel\" or \"time\"");
+  }
+  std::vector<std::size_t> index;
+  if (pick.index) {
+    if (pick.index->size() != static_cast<std::size_t>(extra)) {
+      throw Error(ErrorCategory::invalid_argument, "index",
+                  "must have " + std::to_string(extra) +
+                      " entries (one per axis before nz, ny, "
+                      "nx) for " +
+                      what + " of " + path.string() + " of shape (" + shape_text + "), got " +
+                      std::to_string(pick.index->size()));
+    }
+    index = *pick.index;
+  } else {
+    index.assign(static_cast<std::size_t>(extra), 0);
+  }
+  for (int i = 0; i < extra; ++i) {
+    const std::size_t n = layout.extra_axes[static_cast<std::size_t>(i)];
+    const std::string key = "index[" + std::to_string(i) + "]";
+    if (!pick.index && n > 1 && !pick.first_when_unset) {
+      std::string range;
+      for (std::size_t e : layout.extra_axes) {
+        io_detail::append_item(range, ", ", e == 1 ? "0" : "0.." + std::to_string(e - 1));
+      }
+      throw Error(ErrorCategory::invalid_argument, "index",
+                  path.string() + " " + what + " has shape (" + shape_text + "); pick the (nz, " +
+                      "ny, nx) block with \"index\": [" + range + "]");
+    }
+    io_detail::picked_index(path, index[static_cast<std::size_t>(i)], n, key,
+                            "entries on axis " + std::to_string(i) + " of " + what, false);
+  }
+  if (extra > 0) layout.picked.index = index;
+  Selection selection;
+  if (extra > 0) {
+    std::vector<hsize_t> start(static_cast<std::size_t>(rank), 0);
+    std::vector<hsize_t> count(shape.begin(), shape.end());
+    for (int i = 0; i < extra; ++i) {
+      start[static_cast<std::size_t>(i)] = index[static_cast<std::size_t>(i)];
+      count[static_cast<std::size_t>(i)] = 1;
+    }
+    selection.file_space = Id(H5Scopy(space.get()), H5Sclose);
+    const hsize_t block[3] = {dims.z, dims.y, dims.x};
+    selection.memory_space = Id(H5Screate_simple(3, block, nullptr), H5Sclose);
+    if (!selection.file_space.valid() || !selection.memory_space.valid() ||
+        H5Sselect_hyperslab(selection.file_space.get(), H5S_SELECT_SET, start.data(), nullptr,
+                            count.data(), nullptr) < 0) {
+      fail_hdf5(path, "cannot select a block of " + what);
+    }
+  }
 
   Id type(H5Dget_type(dataset.get()), H5Tclose);
   if (!type.valid()) fail_hdf5(path, "cannot get the type of " + what);
   const H5T_class_t cls = H5Tget_class(type.get());
   const std::size_t size = H5Tget_size(type.get());
-  LoadedVolume out;
   out.stored_type = type_name(type.get());
   if (cls != H5T_INTEGER && cls != H5T_FLOAT) {
     fail(ErrorCategory::unsupported, path,
@@ -512,29 +584,45 @@ LoadedVolume read_dataset(hid_t file, const fs::path& path, const std::string& d
              "; expected numbers (float32, uint8 and uint16 are kept, other numeric types "
              "are converted to float32)");
   }
-  const io_detail::Claim claim = io_detail::claim_of(
-      path, io_detail::dims_text(dims) + " " + out.stored_type, dims.count(), size);
+  // The whole dataset's claim: its storage is laid out for every block, not the one read.
+  std::uint64_t all = 1;
+  for (hsize_t e : shape) all = io_detail::times_ratio(all, e);
+  std::string claimed;
+  for (auto it = shape.rbegin(); it != shape.rend(); ++it) {
+    io_detail::append_item(claimed, "x", std::to_string(*it));
+  }
+  const io_detail::Claim claim =
+      io_detail::claim_of(path, claimed + " " + out.stored_type, all, size);
   const std::uint64_t chunk = check_storage(dataset.get(), path, what, claim, size);
   if (cls == H5T_FLOAT && size == 4) {
-    out.volume = read_samples<float>(dataset.get(), H5T_NATIVE_FLOAT, path, dims, name, chunk);
+    out.volume =
+        read_samples<float>(dataset.get(), H5T_NATIVE_FLOAT, path, dims, name, chunk, selection);
   } else if (cls == H5T_INTEGER && size == 1 && H5Tget_sign(type.get()) == H5T_SGN_NONE) {
-    out.volume =
-        read_samples<std::uint8_t>(dataset.get(), H5T_NATIVE_UINT8, path, dims, name, chunk);
+    out.volume = read_samples<std::uint8_t>(dataset.get(), H5T_NATIVE_UINT8, path, dims, name,
+                                            chunk, selection);
   } else if (cls == H5T_INTEGER && size == 2 && H5Tget_sign(type.get()) == H5T_SGN_NONE) {
-    out.volume =
-        read_samples<std::uint16_t>(dataset.get(), H5T_NATIVE_UINT16, path, dims, name, chunk);
+    out.volume = read_samples<std::uint16_t>(dataset.get(), H5T_NATIVE_UINT16, path, dims, name,
+                                             chunk, selection);
   } else {
     // libhdf5 converts any numeric type to native float while reading.
-    out.volume = read_samples<float>(dataset.get(), H5T_NATIVE_FLOAT, path, dims, name, chunk);
+    out.volume =
+        read_samples<float>(dataset.get(), H5T_NATIVE_FLOAT, path, dims, name, chunk, selection);
     out.warnings.push_back(io_detail::conversion_warning(path, what, out.stored_type));
   }
 
   std::vector<double> size_um;
+  out.spacing_origin = "element_size_um";
   if (read_attribute(dataset.get(), path, name, "element_size_um", size_um)) {
     if (size_um.size() == 3) {
+      const std::size_t warnings_before = out.warnings.size();
       out.spacing = io_detail::usable_spacing(path, what + " attribute element_size_um (x, y, z)",
                                               size_um[2], size_um[1], size_um[0], out.warnings);
       out.spacing_from_file = true;
+      if (out.warnings.size() == warnings_before) {
+        out.spacing_source = {SpacingSource::file, SpacingSource::file, SpacingSource::file};
+        out.file_spacing = out.spacing;
+        out.file_unit = "um";
+      }
     } else {
       out.warnings.push_back(path.string() + ": " + what + " attribute element_size_um has " +
                              std::to_string(size_um.size()) +
@@ -683,10 +771,10 @@ void close_file(Id& file, const fs::path& path) {
 
 bool have_hdf5() noexcept { return true; }
 
-LoadedVolume read_hdf5(const fs::path& path, const std::string& dataset) {
+LoadedVolume read_hdf5(const fs::path& path, const std::string& dataset, const VolumePick& pick) {
   Hdf5Call call;
   Id file = open_file(path);
-  return read_dataset(file.get(), path, dataset);
+  return read_dataset(file.get(), path, dataset, pick);
 }
 
 std::vector<double> read_hdf5_attribute(const fs::path& path, const std::string& object,
@@ -756,7 +844,7 @@ namespace volren {
 
 bool have_hdf5() noexcept { return false; }
 
-LoadedVolume read_hdf5(const std::filesystem::path& path, const std::string&) {
+LoadedVolume read_hdf5(const std::filesystem::path& path, const std::string&, const VolumePick&) {
   io_detail::throw_format_unavailable(path, "HDF5", "libhdf5-dev");
 }
 std::vector<double> read_hdf5_attribute(const std::filesystem::path& path, const std::string&,

@@ -247,11 +247,12 @@ void check_header(const fs::path& path, const RawHeader& h) {
                "; every extent up to dim[0] = " + std::to_string(h.dim[0]) + " must be >= 1");
     }
   }
-  for (int i = 4; i <= h.dim[0]; ++i) {
+  for (int i = 6; i <= h.dim[0]; ++i) {
     if (h.dim[i] > 1) {
       fail(ErrorCategory::unsupported, path,
            "has " + std::to_string(h.dim[0]) + " dimensions (" + dims_list +
-               "); only 3-D volumes (dims 4 to 7 of size 1) are supported");
+               "); volren reads x, y, z, a time point of dim[4] (\"time\") and a component "
+               "of dim[5] (\"channel\"); dims 6 and 7 must be 1");
     }
   }
   const int d = h.datatype;
@@ -276,7 +277,7 @@ void check_header(const fs::path& path, const RawHeader& h) {
 
 bool have_nifti() noexcept { return true; }
 
-LoadedVolume read_nifti(const fs::path& path) {
+LoadedVolume read_nifti(const fs::path& path, const VolumePick& pick) {
   std::lock_guard<std::mutex> lock(nifti_mutex());
   nifti_set_debug_level(0);
   io_detail::require_readable_file(path);
@@ -287,6 +288,11 @@ LoadedVolume read_nifti(const fs::path& path) {
   if (!header_name) fail(ErrorCategory::io, path, "has no NIfTI header file");
   const RawHeader raw = read_raw_header(path, header_name.get());
   check_header(path, raw);
+  if (pick.index) {
+    throw Error(ErrorCategory::invalid_argument, "index",
+                path.string() + ": NIfTI images are picked by \"time\" (dim[4]) and " +
+                    "\"channel\" (dim[5]); \"index\" is for HDF5 datasets");
+  }
 
   ImagePtr header(nifti_image_read(name.c_str(), 0));
   if (!header) {
@@ -297,22 +303,43 @@ LoadedVolume read_nifti(const fs::path& path) {
     return i <= raw.dim[0] ? static_cast<std::size_t>(raw.dim[i]) : 1;
   };
   const Dims dims = io_detail::checked_dims(path, extent(1), extent(2), extent(3));
+  const std::size_t times = extent(4), components = extent(5);
   const int datatype = raw.datatype;
   LoadedVolume out;
   out.stored_type = type_name(datatype);
-  if (static_cast<std::uint64_t>(h.nvox) != dims.count() || h.datatype != datatype) {
+  FileLayout& layout = out.layout;
+  layout.kind = "NIfTI";
+  const char* axis_names[] = {"", "x", "y", "z", "t", "c"};
+  for (int i = 1; i <= std::min<std::int64_t>(raw.dim[0], 5); ++i) {
+    layout.shape.push_back({axis_names[i], extent(i)});
+  }
+  layout.times = times;
+  layout.channels = components;
+  const std::size_t time = io_detail::picked_index(path, pick.time, times, "time",
+                                                   "time points (dim[4])", pick.first_when_unset);
+  const std::size_t component = io_detail::picked_index(
+      path, pick.channel, components, "channel", "components (dim[5])", pick.first_when_unset);
+  if (times > 1 || pick.time) layout.picked.time = time;
+  if (components > 1 || pick.channel) layout.picked.channel = component;
+  // Every voxel of every time point and component: the whole image must be in the file.
+  const io_detail::Claim claim = io_detail::claim_of(
+      path,
+      io_detail::dims_text(dims) +
+          (times * components > 1 ? "x" + std::to_string(times) + "x" + std::to_string(components)
+                                  : std::string()) +
+          " " + out.stored_type,
+      dims.count() * times * components, static_cast<std::uint64_t>(h.nbyper));
+  if (static_cast<std::uint64_t>(h.nvox) != dims.count() * times * components ||
+      h.datatype != datatype) {
     fail(ErrorCategory::io, path,
          "header is inconsistent: nvox = " + std::to_string(h.nvox) + " but the dims hold " +
-             std::to_string(dims.count()));
+             std::to_string(dims.count() * times * components));
   }
 
   // The data file must hold what the header claims, before libnifti2 allocates it.
   const std::string data_file = h.iname != nullptr ? h.iname : name;
   io_detail::require_data_file(path, data_file, "voxel data file");
   const auto offset = static_cast<std::uint64_t>(raw.vox_offset);
-  const io_detail::Claim claim =
-      io_detail::claim_of(path, io_detail::dims_text(dims) + " " + out.stored_type, dims.count(),
-                          static_cast<std::uint64_t>(h.nbyper));
   std::error_code ec;
   const std::uint64_t file_bytes = fs::file_size(data_file, ec);
   if (ec) fail(ErrorCategory::io, path, "cannot get the size of " + data_file);
@@ -333,8 +360,8 @@ LoadedVolume read_nifti(const fs::path& path) {
   }
 
   // libnifti2's buffer and the volume's are both held while the samples are copied or converted.
-  HostMemoryReservation library_buffer(dims.count(), static_cast<std::size_t>(h.nbyper),
-                                       path.string());
+  HostMemoryReservation library_buffer(dims.count() * times * components,
+                                       static_cast<std::size_t>(h.nbyper), path.string());
   const double slope_raw = h.scl_slope, inter_raw = h.scl_inter;
   // NIfTI's value = scl_slope * stored + scl_inter, where scl_slope != 0.
   const bool scaled = slope_raw != 0.0 && std::isfinite(slope_raw) && std::isfinite(inter_raw) &&
@@ -353,15 +380,19 @@ LoadedVolume read_nifti(const fs::path& path) {
     f32 = io_detail::allocate_samples<float>(path, count);
   }
   {
+    // libnifti2 reads the whole image (its collapsed-image reader prints on short reads
+    // whatever the debug level); the block of the time point and component picked is copied.
     ImagePtr image(nifti_image_read(name.c_str(), 1));
     if (!image || image->data == nullptr) fail_data(path, h);
-    const nifti_image& im = *image;
+    const std::size_t block = component * times + time;  // dim[5] varies slower than dim[4]
+    const void* data = static_cast<const unsigned char*>(image->data) +
+                       block * count * static_cast<std::size_t>(h.nbyper);
     if (keep_u8) {
-      std::memcpy(u8.begin(), im.data, count);
+      std::memcpy(u8.begin(), data, count);
     } else if (keep_u16) {
-      std::memcpy(u16.begin(), im.data, count * 2);
+      std::memcpy(u16.begin(), data, count * 2);
     } else {
-      convert(datatype, im.data, count, scaled ? slope_raw : 1.0, scaled ? inter_raw : 0.0,
+      convert(datatype, data, count, scaled ? slope_raw : 1.0, scaled ? inter_raw : 0.0,
               f32.begin());
     }
   }
@@ -394,6 +425,30 @@ LoadedVolume read_nifti(const fs::path& path) {
   out.spacing = io_detail::usable_spacing(path, "pixdim[1..3]", pixdim(1), pixdim(2), pixdim(3),
                                           out.warnings);
   out.spacing_from_file = out.warnings.size() == warnings_before;
+  out.spacing_origin = "pixdim";
+  if (out.spacing_from_file) {
+    out.spacing_source = {SpacingSource::file, SpacingSource::file, SpacingSource::file};
+    const auto raw_pixdim = [&](int i) {
+      return static_cast<float>(i <= raw.dim[0] ? std::abs(raw.pixdim[i]) : 1.0);
+    };
+    out.file_spacing = {raw_pixdim(1), raw_pixdim(2), raw_pixdim(3)};
+    out.file_unit = units == NIFTI_UNITS_METER    ? "m"
+                    : units == NIFTI_UNITS_MM     ? "mm"
+                    : units == NIFTI_UNITS_MICRON ? "um"
+                                                  : "";
+  }
+  // The orientation is reported, not applied: volren draws every format in index order.
+  const auto orientation = [&](const char* form, int code, const nifti_dmat44& m) {
+    if (code <= 0) return;
+    int i = 0, j = 0, k = 0;
+    nifti_dmat44_to_orientation(m, &i, &j, &k);
+    out.notes.push_back(std::string(form) + " (" + nifti_xform_string(code) + "): i " +
+                        nifti_orientation_string(i) + ", j " + nifti_orientation_string(j) +
+                        ", k " + nifti_orientation_string(k) +
+                        "; not applied (volren draws the volume in index order)");
+  };
+  orientation("qform", h.qform_code, h.qto_xyz);
+  orientation("sform", h.sform_code, h.sto_xyz);
   return out;
 }
 
@@ -405,7 +460,7 @@ namespace volren {
 
 bool have_nifti() noexcept { return false; }
 
-LoadedVolume read_nifti(const std::filesystem::path& path) {
+LoadedVolume read_nifti(const std::filesystem::path& path, const VolumePick&) {
   io_detail::throw_format_unavailable(path, "NIfTI", "libnifti2-dev");
 }
 

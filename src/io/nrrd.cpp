@@ -557,6 +557,7 @@ LoadedVolume read_nrrd(const fs::path& given) {
   // Spacing per axis: "spacings", or the length of "space directions".
   double spacing[3] = {1.0, 1.0, 1.0};
   double scale[3] = {0.0, 0.0, 0.0};
+  std::string units[3];
   bool any = false;
   for (unsigned int a = 0; a < dim && a < 3; ++a) {
     double s = 0.0;
@@ -566,22 +567,39 @@ LoadedVolume read_nrrd(const fs::path& given) {
         status == nrrdSpacingStatusDirection) {
       spacing[a] = std::abs(s);  // a negative spacing only flips the axis
       any = true;
-      scale[a] =
-          micrometres_per(status == nrrdSpacingStatusDirection && a < n.spaceDim ? n.spaceUnits[a]
-                                                                                 : n.axis[a].units);
+      const char* unit = status == nrrdSpacingStatusDirection && a < n.spaceDim ? n.spaceUnits[a]
+                                                                                : n.axis[a].units;
+      scale[a] = micrometres_per(unit);
+      if (unit != nullptr) units[a] = unit;
+      out.spacing_source[a] = SpacingSource::file;
     }
   }
   if (any) {
     // Convert to µm only when every spaced axis states a known unit, so the ratios stay right.
     bool all_known = true;
     for (unsigned int a = 0; a < dim && a < 3; ++a) all_known = all_known && scale[a] > 0.0;
+    out.file_spacing = {static_cast<float>(spacing[0]), static_cast<float>(spacing[1]),
+                        static_cast<float>(spacing[2])};
+    bool one_unit = true;
+    for (unsigned int a = 1; a < dim && a < 3; ++a) one_unit = one_unit && units[a] == units[0];
+    if (one_unit) out.file_unit = units[0];
     if (all_known) {
       for (unsigned int a = 0; a < dim && a < 3; ++a) spacing[a] *= scale[a];
     }
     out.spacing_from_file = true;
   }
+  out.spacing_origin = "axis spacings";
+  const std::size_t warnings_before = out.warnings.size();
   out.spacing = io_detail::usable_spacing(path, "axis spacings (x, y, z)", spacing[0], spacing[1],
                                           spacing[2], out.warnings);
+  if (out.warnings.size() != warnings_before) {
+    out.spacing_source = {SpacingSource::none, SpacingSource::none, SpacingSource::none};
+  }
+  out.layout.kind = "NRRD";
+  const char* axis_names[] = {"x", "y", "z"};
+  for (unsigned int a = 0; a < dim && a < 3; ++a) {
+    out.layout.shape.push_back({axis_names[a], n.axis[a].size});
+  }
   return out;
 }
 

@@ -362,6 +362,15 @@ class Writer {
             if (src.format == FileFormat::hdf5 && !src.dataset.empty()) {
               o.add("dataset", str(src.dataset, member(path, "dataset")));
             }
+            if (src.pick.channel)
+              o.add("channel", integer(static_cast<std::int64_t>(*src.pick.channel)));
+            if (src.pick.time) o.add("time", integer(static_cast<std::int64_t>(*src.pick.time)));
+            if (src.pick.index) {
+              Value list = Value::array();
+              for (std::size_t i : *src.pick.index)
+                list.push(integer(static_cast<std::int64_t>(i)));
+              o.add("index", std::move(list));
+            }
             if (src.dims) o.add("dims", dims(*src.dims));
           }
         },

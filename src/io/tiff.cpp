@@ -17,9 +17,11 @@
 
 #if VOLREN_HAVE_TIFF
 
+#include <fnmatch.h>
 #include <tiffio.h>
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <cstdarg>
 #include <cstdint>
@@ -132,14 +134,16 @@ struct PageLayout {
   std::uint32_t height = 0;
   std::uint16_t bits = 0;
   std::uint16_t format = SAMPLEFORMAT_UINT;
+  std::uint16_t samples = 1;  // samples per pixel, interleaved (PLANARCONFIG_CONTIG)
 
   bool operator==(const PageLayout&) const = default;
   std::size_t sample_bytes() const { return bits / 8u; }
+  std::size_t pixel_bytes() const { return sample_bytes() * samples; }
 };
 
 PageLayout page_layout(TIFF* tif, const fs::path& path, std::size_t page) {
   PageLayout p;
-  std::uint16_t samples = 1;
+  std::uint16_t& samples = p.samples;
   std::uint16_t planar = PLANARCONFIG_CONTIG;
   if (!TIFFGetField(tif, TIFFTAG_IMAGEWIDTH, &p.width) ||
       !TIFFGetField(tif, TIFFTAG_IMAGELENGTH, &p.height)) {
@@ -150,10 +154,12 @@ PageLayout page_layout(TIFF* tif, const fs::path& path, std::size_t page) {
   TIFFGetFieldDefaulted(tif, TIFFTAG_SAMPLEFORMAT, &p.format);
   TIFFGetFieldDefaulted(tif, TIFFTAG_PLANARCONFIG, &planar);
   const std::string at = "page " + std::to_string(page);
-  if (samples != 1) {
+  if (samples == 0) fail(ErrorCategory::io, path, at + " has 0 samples per pixel");
+  if (samples > 1 && planar != PLANARCONFIG_CONTIG) {
     fail(ErrorCategory::unsupported, path,
          at + " has " + std::to_string(samples) +
-             " samples per pixel; volumes need single-channel (grey) pages");
+             " samples per pixel stored in separate planes; volren reads interleaved samples "
+             "(PlanarConfiguration 1)");
   }
   if (p.format == SAMPLEFORMAT_VOID) p.format = SAMPLEFORMAT_UINT;
   const bool numeric = p.format == SAMPLEFORMAT_UINT || p.format == SAMPLEFORMAT_INT ||
@@ -173,10 +179,10 @@ PageLayout page_layout(TIFF* tif, const fs::path& path, std::size_t page) {
   return p;
 }
 
-// Decodes one page into `out` (width*height samples of the page's type, rows top first).
+// Decodes one page into `out` (width*height pixels of the page's layout, rows top first).
 void read_page(TIFF* tif, const fs::path& path, std::size_t page, const PageLayout& p,
                unsigned char* out, Messages& messages) {
-  const std::size_t row_bytes = std::size_t{p.width} * p.sample_bytes();
+  const std::size_t row_bytes = std::size_t{p.width} * p.pixel_bytes();
   const auto read_failed = [&](const char* what, std::uint32_t index) {
     fail(ErrorCategory::io, path,
          "page " + std::to_string(page) + ": cannot read " + what + " " + std::to_string(index) +
@@ -188,8 +194,7 @@ void read_page(TIFF* tif, const fs::path& path, std::size_t page, const PageLayo
     TIFFGetField(tif, TIFFTAG_TILELENGTH, &tile_h);
     const tmsize_t tile_bytes = TIFFTileSize(tif);
     if (tile_w == 0 || tile_h == 0 || tile_bytes <= 0 ||
-        static_cast<std::uint64_t>(tile_bytes) <
-            std::uint64_t{tile_w} * tile_h * p.sample_bytes()) {
+        static_cast<std::uint64_t>(tile_bytes) < std::uint64_t{tile_w} * tile_h * p.pixel_bytes()) {
       fail(ErrorCategory::io, path, "page " + std::to_string(page) + " has a bad tile layout");
     }
     std::vector<unsigned char> tile(static_cast<std::size_t>(tile_bytes));
@@ -201,10 +206,10 @@ void read_page(TIFF* tif, const fs::path& path, std::size_t page, const PageLayo
         }
         const std::uint32_t rows = std::min(tile_h, p.height - y0);
         const std::size_t cols_bytes =
-            std::size_t{std::min(tile_w, p.width - x0)} * p.sample_bytes();
+            std::size_t{std::min(tile_w, p.width - x0)} * p.pixel_bytes();
         for (std::uint32_t r = 0; r < rows; ++r) {
-          std::memcpy(out + (std::size_t{y0} + r) * row_bytes + std::size_t{x0} * p.sample_bytes(),
-                      tile.data() + std::size_t{r} * tile_w * p.sample_bytes(), cols_bytes);
+          std::memcpy(out + (std::size_t{y0} + r) * row_bytes + std::size_t{x0} * p.pixel_bytes(),
+                      tile.data() + std::size_t{r} * tile_w * p.pixel_bytes(), cols_bytes);
         }
       }
     }
@@ -248,7 +253,7 @@ PageStorage page_storage(TIFF* tif, const fs::path& path, std::size_t page, cons
                          std::uint64_t file_bytes) {
   PageStorage s;
   const std::string at = "page " + std::to_string(page);
-  const std::uint64_t sample = p.sample_bytes();
+  const std::uint64_t sample = p.pixel_bytes();
   std::uint64_t count = 0;
   const bool tiled = TIFFIsTiled(tif) != 0;
   if (tiled) {
@@ -375,7 +380,9 @@ void convert_to_float(const PageLayout& p, const unsigned char* in, std::size_t 
 struct ImageJInfo {
   bool present = false;
   std::optional<double> spacing;
-  std::optional<long long> images, channels, frames;
+  std::optional<long long> images, channels, slices, frames;
+  std::string unit;  // "micron", "mm", ...; empty when not given
+  bool hyperstack = false;
 };
 
 ImageJInfo parse_imagej(TIFF* tif) {
@@ -396,10 +403,17 @@ ImageJInfo parse_imagej(TIFF* tif) {
     if (key == "spacing") {
       const double v = std::strtod(value.c_str(), &end);
       if (end != value.c_str()) info.spacing = v;
-    } else if (key == "images" || key == "channels" || key == "frames") {
+    } else if (key == "images" || key == "channels" || key == "slices" || key == "frames") {
       const long long v = std::strtoll(value.c_str(), &end, 10);
       if (end == value.c_str()) continue;
-      (key == "images" ? info.images : key == "channels" ? info.channels : info.frames) = v;
+      (key == "images"     ? info.images
+       : key == "channels" ? info.channels
+       : key == "slices"   ? info.slices
+                           : info.frames) = v;
+    } else if (key == "unit") {
+      info.unit = value;
+    } else if (key == "hyperstack") {
+      info.hyperstack = value == "true";
     }
   }
   if (!info.present) return {};
@@ -442,89 +456,312 @@ void check_size_fits(const fs::path& path, std::size_t width, std::size_t height
 
 bool have_tiff() noexcept { return true; }
 
-LoadedVolume read_tiff_stack(const fs::path& path) {
+namespace {
+
+// One TIFF file open for reading, with its page count and size. Heap-allocated so that the
+// handlers' pointer to `messages` stays valid.
+struct OpenTiff {
+  fs::path path;
+  Messages messages;
+  TiffPtr tif;
+  tdir_t pages = 0;
+  std::uint64_t file_bytes = 0;
+};
+
+std::unique_ptr<OpenTiff> open_for_reading(const fs::path& path) {
+  io_detail::require_readable_file(path);
+  auto t = std::make_unique<OpenTiff>();
+  t->path = path;
+  t->tif = open_tiff(path, "r", t->messages);
+  if (!t->tif) fail(ErrorCategory::io, path, "cannot open as TIFF (" + reason(t->messages) + ")");
+  t->pages = TIFFNumberOfDirectories(t->tif.get());
+  if (t->pages == 0) fail(ErrorCategory::io, path, "has no pages (" + reason(t->messages) + ")");
+  // Counting walks the whole page chain: a damaged or cut chain shows up here.
+  if (!t->messages.errors.empty()) {
+    fail(ErrorCategory::io, path,
+         "cannot follow its chain of pages (truncated?) (" + reason(t->messages) + ")");
+  }
+  if (!TIFFSetDirectory(t->tif.get(), 0)) {
+    fail(ErrorCategory::io, path, "cannot read page 0 (" + reason(t->messages) + ")");
+  }
+  std::error_code ec;
+  t->file_bytes = fs::file_size(path, ec);
+  if (ec) fail(ErrorCategory::io, path, "cannot get its size (" + ec.message() + ")");
+  return t;
+}
+
+std::string layout_text(const PageLayout& p) {
+  std::string t =
+      std::to_string(p.width) + "x" + std::to_string(p.height) + " " + type_name(p.format, p.bits);
+  if (p.samples > 1) t += " with " + std::to_string(p.samples) + " samples per pixel";
+  return t;
+}
+
+// Visits every page of `t` in order, from page 0, after checking that its layout is `first`'s
+// (the first page of the stack, or of the first slice file: `first_where` names it).
+template <class Visit>
+void walk_pages(OpenTiff& t, const PageLayout& first, const std::string& first_where,
+                Visit&& visit) {
+  if (!TIFFSetDirectory(t.tif.get(), 0)) {
+    fail(ErrorCategory::io, t.path, "cannot re-read page 0 (" + reason(t.messages) + ")");
+  }
+  for (std::size_t page = 0; page < t.pages; ++page) {
+    const std::size_t guesses_before = t.messages.guessed_byte_counts;
+    if (page > 0 && !TIFFReadDirectory(t.tif.get())) {
+      fail(ErrorCategory::io, t.path,
+           "cannot read page " + std::to_string(page) + " (" + reason(t.messages) + ")");
+    }
+    // Page 0 was read when the file was opened.
+    check_guessed_byte_counts(t.messages, page == 0 ? 0 : guesses_before, t.path, page);
+    const PageLayout p = page_layout(t.tif.get(), t.path, page);
+    if (!(p == first)) {
+      fail(ErrorCategory::invalid_argument, t.path,
+           "page " + std::to_string(page) + " is " + layout_text(p) + " but " + first_where +
+               " is " + layout_text(first) + "; all pages of a stack must match");
+    }
+    visit(page);
+  }
+}
+
+// Copies sample `sample` of each of `count` pixels of `p` from `in` to `out` (packed).
+void extract_sample(const PageLayout& p, const unsigned char* in, std::size_t count,
+                    std::size_t sample, unsigned char* out) {
+  const std::size_t bytes = p.sample_bytes();
+  const std::size_t stride = p.pixel_bytes();
+  for (std::size_t i = 0; i < count; ++i) {
+    std::memcpy(out + i * bytes, in + i * stride + sample * bytes, bytes);
+  }
+}
+
+// Which file and page holds each z slice of the volume picked.
+struct Plan {
+  std::vector<fs::path> files;
+  // z_of_page[f][k]: the z slice page k of file f is, or -1 when the page is not read.
+  std::vector<std::vector<long long>> z_of_page;
+  std::size_t depth = 0;
+  std::size_t sample = 0;  // the sample of each pixel read (RGB pages)
+};
+
+bool has_wildcard(const fs::path& path) {
+  return path.filename().string().find_first_of("*?[") != std::string::npos;
+}
+
+// Natural number order: runs of digits compare by value ("img_2" < "img_10").
+bool natural_less(const std::string& a, const std::string& b) {
+  std::size_t i = 0, j = 0;
+  while (i < a.size() && j < b.size()) {
+    const bool da = std::isdigit(static_cast<unsigned char>(a[i])) != 0;
+    const bool db = std::isdigit(static_cast<unsigned char>(b[j])) != 0;
+    if (da && db) {
+      std::size_t ei = i, ej = j;
+      while (ei < a.size() && std::isdigit(static_cast<unsigned char>(a[ei]))) ++ei;
+      while (ej < b.size() && std::isdigit(static_cast<unsigned char>(b[ej]))) ++ej;
+      std::size_t zi = i, zj = j;  // leading zeros do not change the value
+      while (zi + 1 < ei && a[zi] == '0') ++zi;
+      while (zj + 1 < ej && b[zj] == '0') ++zj;
+      if (ei - zi != ej - zj) return ei - zi < ej - zj;
+      const int c = a.compare(zi, ei - zi, b, zj, ej - zj);
+      if (c != 0) return c < 0;
+      i = ei;
+      j = ej;
+      continue;
+    }
+    if (a[i] != b[j]) return a[i] < b[j];
+    ++i;
+    ++j;
+  }
+  return a.size() - i < b.size() - j;
+}
+
+std::string lower_ascii(std::string s) {
+  for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return s;
+}
+
+}  // namespace
+
+std::vector<fs::path> tiff_slice_files(const fs::path& path) {
+  std::error_code ec;
+  const bool folder = fs::is_directory(path, ec);
+  if (!folder && (!has_wildcard(path) || fs::exists(fs::symlink_status(path, ec)))) {
+    return {path};
+  }
+  const fs::path dir = folder ? path : (path.has_parent_path() ? path.parent_path() : ".");
+  const std::string pattern = folder ? std::string() : path.filename().string();
+  if (!fs::is_directory(dir, ec)) {
+    fail(ErrorCategory::io, path, "folder " + dir.string() + " does not exist");
+  }
+  std::vector<std::string> names;
+  for (fs::directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec)) {
+    const std::string name = it->path().filename().string();
+    if (folder) {
+      const std::string l = lower_ascii(name);
+      const bool tiff = (l.size() > 4 && l.compare(l.size() - 4, 4, ".tif") == 0) ||
+                        (l.size() > 5 && l.compare(l.size() - 5, 5, ".tiff") == 0);
+      if (!tiff || name[0] == '.') continue;
+    } else if (fnmatch(pattern.c_str(), name.c_str(), FNM_PERIOD) != 0) {
+      continue;
+    }
+    names.push_back(name);
+  }
+  if (ec) fail(ErrorCategory::io, path, "cannot list " + dir.string() + " (" + ec.message() + ")");
+  if (names.empty()) {
+    fail(ErrorCategory::io, path,
+         folder ? "folder holds no .tif/.tiff files" : "no file matches " + pattern);
+  }
+  std::sort(names.begin(), names.end(), natural_less);
+  std::vector<fs::path> files;
+  files.reserve(names.size());
+  for (const std::string& n : names) files.push_back(dir / n);
+  return files;
+}
+
+LoadedVolume read_tiff_stack(const fs::path& path, const VolumePick& pick) {
 #if TIFFLIB_VERSION < 20221213
   std::lock_guard<std::mutex> lock(tiff_mutex());
 #endif
-  io_detail::require_readable_file(path);
-  Messages messages;
-  TiffPtr tif = open_tiff(path, "r", messages);
-  if (!tif) fail(ErrorCategory::io, path, "cannot open as TIFF (" + reason(messages) + ")");
-
-  const tdir_t pages = TIFFNumberOfDirectories(tif.get());
-  if (pages == 0) fail(ErrorCategory::io, path, "has no pages (" + reason(messages) + ")");
-  // Counting walks the whole page chain: a damaged or cut chain shows up here.
-  if (!messages.errors.empty()) {
-    fail(ErrorCategory::io, path,
-         "cannot follow its chain of pages (truncated?) (" + reason(messages) + ")");
+  if (pick.index) {
+    throw Error(ErrorCategory::invalid_argument, "index",
+                path.string() + ": TIFF files are picked by \"channel\" and \"time\"; " +
+                    "\"index\" is for HDF5 datasets");
   }
-  if (!TIFFSetDirectory(tif.get(), 0)) {
-    fail(ErrorCategory::io, path, "cannot read page 0 (" + reason(messages) + ")");
-  }
-  const PageLayout first = page_layout(tif.get(), path, 0);
-  const ImageJInfo imagej = parse_imagej(tif.get());
-  if (imagej.channels.value_or(1) > 1 || imagej.frames.value_or(1) > 1) {
-    fail(ErrorCategory::unsupported, path,
-         "is an ImageJ hyperstack with " + std::to_string(imagej.channels.value_or(1)) +
-             " channels and " + std::to_string(imagej.frames.value_or(1)) +
-             " frames; only z stacks (one channel, one frame) are volumes");
-  }
+  std::error_code ec;
+  const bool slices = fs::is_directory(path, ec) || (has_wildcard(path) && !fs::exists(path, ec));
+  Plan plan;
+  plan.files = slices ? tiff_slice_files(path) : std::vector<fs::path>{path};
   LoadedVolume out;
-  // ImageJ writes stacks over 4 GiB as one page followed by the raw data of the others.
-  if (imagej.images && *imagej.images > static_cast<long long>(pages)) {
-    fail(ErrorCategory::unsupported, path,
-         "ImageJ description says images=" + std::to_string(*imagej.images) + " but the file has " +
-             std::to_string(pages) +
-             " pages (ImageJ's contiguous layout for stacks over 4 GiB is not supported)");
+  FileLayout& layout = out.layout;
+  const bool first_when_unset = pick.first_when_unset;
+
+  std::unique_ptr<OpenTiff> first_file = open_for_reading(plan.files.front());
+  OpenTiff& t0 = *first_file;
+  const PageLayout first = page_layout(t0.tif.get(), t0.path, 0);
+  const ImageJInfo imagej = parse_imagej(t0.tif.get());
+  const std::string first_where =
+      slices ? "page 0 of " + plan.files.front().string() : std::string("page 0");
+  layout.samples_per_pixel = first.samples;
+  layout.pages = slices ? plan.files.size() : t0.pages;
+
+  std::size_t channels = 1, frames = 1;
+  if (slices) {
+    if (t0.pages != 1) {
+      fail(ErrorCategory::invalid_argument, t0.path,
+           "has " + std::to_string(t0.pages) +
+               " pages; each file of a folder of slices must be one 2-D image");
+    }
+    layout.kind = "TIFF slices";
+    plan.depth = plan.files.size();
+    for (const fs::path& f : plan.files) layout.slice_files.push_back(f.string());
+  } else {
+    const long long pages = static_cast<long long>(t0.pages);
+    // ImageJ writes stacks over 4 GiB as one page followed by the raw data of the others.
+    if (imagej.images && *imagej.images > pages) {
+      fail(ErrorCategory::unsupported, path,
+           "ImageJ description says images=" + std::to_string(*imagej.images) +
+               " but the file has " + std::to_string(pages) +
+               " pages (ImageJ's contiguous layout for stacks over 4 GiB is not supported)");
+    }
+    const long long c = imagej.channels.value_or(1);
+    const long long f = imagej.frames.value_or(1);
+    const long long images = imagej.images.value_or(pages);
+    if (c < 1 || f < 1 || (imagej.slices && *imagej.slices < 1)) {
+      fail(ErrorCategory::invalid_argument, path,
+           "ImageJ description has channels=" + std::to_string(c) +
+               ", frames=" + std::to_string(f) + "; each must be >= 1");
+    }
+    const long long z = imagej.slices.value_or(images / (c * f));
+    if (c > 1 || f > 1) {
+      if (c * z * f != images) {
+        fail(ErrorCategory::invalid_argument, path,
+             "ImageJ description says channels=" + std::to_string(c) +
+                 ", slices=" + std::to_string(z) + ", frames=" + std::to_string(f) + " (" +
+                 std::to_string(c * z * f) + " images) but images=" + std::to_string(images));
+      }
+      if (first.samples > 1 && c > 1) {
+        fail(ErrorCategory::unsupported, path,
+             "is an ImageJ hyperstack of " + std::to_string(c) + " channels whose pages have " +
+                 std::to_string(first.samples) +
+                 " samples per pixel; volren reads channels or samples, not both");
+      }
+      channels = static_cast<std::size_t>(c);
+      frames = static_cast<std::size_t>(f);
+      plan.depth = static_cast<std::size_t>(z);
+      layout.kind = "ImageJ hyperstack";
+      layout.shape = {{"c", channels}, {"z", plan.depth}, {"t", frames}};
+    } else {
+      if (imagej.images && *imagej.images < pages) {
+        out.warnings.push_back(
+            path.string() + ": ImageJ description says images=" + std::to_string(*imagej.images) +
+            " but the file has " + std::to_string(pages) + " pages; reading all pages");
+      }
+      plan.depth = t0.pages;
+      layout.kind = "TIFF stack";
+    }
   }
-  if (imagej.images && *imagej.images < static_cast<long long>(pages)) {
-    out.warnings.push_back(
-        path.string() + ": ImageJ description says images=" + std::to_string(*imagej.images) +
-        " but the file has " + std::to_string(pages) + " pages; reading all pages");
+  if (layout.shape.empty()) {
+    layout.shape = {{"z", plan.depth}};
+  }
+  if (first.samples > 1) layout.shape.push_back({"samples", first.samples});
+  layout.channels = first.samples > 1 ? first.samples : channels;
+  layout.times = frames;
+  const std::size_t channel = io_detail::picked_index(
+      path, pick.channel, layout.channels, "channel",
+      first.samples > 1 ? "samples per pixel" : "channels (ImageJ)", first_when_unset);
+  const std::size_t time = io_detail::picked_index(path, pick.time, layout.times, "time",
+                                                   "time points (ImageJ frames)", first_when_unset);
+  if (layout.channels > 1 || pick.channel) layout.picked.channel = channel;
+  if (layout.times > 1 || pick.time) layout.picked.time = time;
+  plan.sample = first.samples > 1 ? channel : 0;
+
+  plan.z_of_page.resize(plan.files.size());
+  if (slices) {
+    for (auto& zs : plan.z_of_page) zs.assign(1, -1);
+    for (std::size_t z = 0; z < plan.depth; ++z) plan.z_of_page[z][0] = static_cast<long long>(z);
+  } else {
+    plan.z_of_page[0].assign(t0.pages, -1);
+    const std::size_t c_read = first.samples > 1 ? 0 : channel;
+    for (std::size_t z = 0; z < plan.depth; ++z) {
+      // ImageJ's page order is czt: channel fastest, then slice, then frame.
+      const std::size_t page = (time * plan.depth + z) * channels + c_read;
+      plan.z_of_page[0][page] = static_cast<long long>(z);
+    }
   }
 
   out.stored_type = type_name(first.format, first.bits);
-  const Dims dims = io_detail::checked_dims(path, first.width, first.height, pages);
+  const Dims dims = io_detail::checked_dims(path, first.width, first.height, plan.depth);
   const std::size_t page_samples = std::size_t{first.width} * first.height;
   const bool keep = (first.format == SAMPLEFORMAT_UINT && (first.bits == 8 || first.bits == 16)) ||
                     (first.format == SAMPLEFORMAT_IEEEFP && first.bits == 32);
+  const bool direct = keep && first.samples == 1;  // pages decode straight into the volume
 
-  // Every page's layout and storage before anything is allocated for the samples.
-  std::error_code ec;
-  const std::uint64_t file_bytes = fs::file_size(path, ec);
-  if (ec) fail(ErrorCategory::io, path, "cannot get its size (" + ec.message() + ")");
+  // Every page's layout, and the storage of every page read, before the samples are allocated.
+  // The claim is what the pages read must decode to.
   const io_detail::Claim claim = io_detail::claim_of(
-      path, io_detail::dims_text(dims) + " " + out.stored_type, dims.count(), first.sample_bytes());
-  const auto read_directory = [&](std::size_t page) {
-    const std::size_t guesses_before = messages.guessed_byte_counts;
-    if (page > 0 && !TIFFReadDirectory(tif.get())) {
-      fail(ErrorCategory::io, path,
-           "cannot read page " + std::to_string(page) + " (" + reason(messages) + ")");
+      path, io_detail::dims_text(dims) + " " + out.stored_type, dims.count(), first.pixel_bytes());
+  const auto open_slice = [&](std::size_t f) -> std::unique_ptr<OpenTiff> {
+    std::unique_ptr<OpenTiff> t = open_for_reading(plan.files[f]);
+    if (t->pages != 1) {
+      fail(ErrorCategory::invalid_argument, t->path,
+           "has " + std::to_string(t->pages) +
+               " pages; each file of a folder of slices must be one 2-D image");
     }
-    // Page 0 was read before (TIFFSetDirectory above).
-    check_guessed_byte_counts(messages, page == 0 ? 0 : guesses_before, path, page);
-    const PageLayout p = page_layout(tif.get(), path, page);
-    if (!(p == first)) {
-      fail(ErrorCategory::invalid_argument, path,
-           "page " + std::to_string(page) + " is " + std::to_string(p.width) + "x" +
-               std::to_string(p.height) + " " + type_name(p.format, p.bits) + " but page 0 is " +
-               std::to_string(first.width) + "x" + std::to_string(first.height) + " " +
-               type_name(first.format, first.bits) + "; all pages of a stack must match");
-    }
+    return t;
   };
-  for (std::size_t page = 0; page < pages; ++page) {
-    read_directory(page);
-    const PageStorage storage = page_storage(tif.get(), path, page, first, file_bytes);
-    check_page_storage(tif.get(), path, page, storage, claim, messages);
-  }
-  if (!TIFFSetDirectory(tif.get(), 0)) {
-    fail(ErrorCategory::io, path, "cannot re-read page 0 (" + reason(messages) + ")");
+  for (std::size_t f = 0; f < plan.files.size(); ++f) {
+    std::unique_ptr<OpenTiff> other = f == 0 ? nullptr : open_slice(f);
+    OpenTiff& t = f == 0 ? t0 : *other;
+    walk_pages(t, first, first_where, [&](std::size_t page) {
+      if (plan.z_of_page[f][page] < 0) return;
+      const PageStorage storage = page_storage(t.tif.get(), t.path, page, first, t.file_bytes);
+      check_page_storage(t.tif.get(), t.path, page, storage, claim, t.messages);
+    });
   }
 
   io_detail::Samples<std::uint8_t> data8;
   io_detail::Samples<std::uint16_t> data16;
   io_detail::Samples<float> data32;
-  io_detail::Samples<unsigned char> scratch;
+  io_detail::Samples<unsigned char> scratch;  // one decoded page
+  io_detail::Samples<unsigned char> single;   // one page's picked sample, packed
   unsigned char* base = nullptr;
   if (first.bits == 8 && keep) {
     data8 = io_detail::allocate_samples<std::uint8_t>(path, dims.count());
@@ -535,46 +772,101 @@ LoadedVolume read_tiff_stack(const fs::path& path) {
   } else {
     data32 = io_detail::allocate_samples<float>(path, dims.count());
     base = reinterpret_cast<unsigned char*>(data32.begin());
-    if (!keep) {
-      scratch =
+  }
+  if (!direct) {
+    scratch = io_detail::allocate_samples<unsigned char>(path, page_samples * first.pixel_bytes());
+    if (!keep && first.samples > 1) {
+      single =
           io_detail::allocate_samples<unsigned char>(path, page_samples * first.sample_bytes());
     }
   }
-
-  for (std::size_t page = 0; page < pages; ++page) {
-    if (page > 0) read_directory(page);
-    if (keep) {
-      read_page(tif.get(), path, page, first, base + page * page_samples * first.sample_bytes(),
-                messages);
-    } else {
-      read_page(tif.get(), path, page, first, scratch.begin(), messages);
-      convert_to_float(first, scratch.begin(), page_samples, data32.begin() + page * page_samples);
+  const std::size_t slice_bytes = page_samples * (keep ? first.sample_bytes() : sizeof(float));
+  std::vector<std::string> library_warnings;
+  for (std::size_t f = 0; f < plan.files.size(); ++f) {
+    std::unique_ptr<OpenTiff> other = f == 0 ? nullptr : open_slice(f);
+    OpenTiff& t = f == 0 ? t0 : *other;
+    walk_pages(t, first, first_where, [&](std::size_t page) {
+      const long long z = plan.z_of_page[f][page];
+      if (z < 0) return;
+      unsigned char* slice = base + static_cast<std::size_t>(z) * slice_bytes;
+      if (direct) {
+        read_page(t.tif.get(), t.path, page, first, slice, t.messages);
+        return;
+      }
+      read_page(t.tif.get(), t.path, page, first, scratch.begin(), t.messages);
+      if (keep) {
+        extract_sample(first, scratch.begin(), page_samples, plan.sample, slice);
+        return;
+      }
+      const unsigned char* packed = scratch.begin();
+      if (first.samples > 1) {
+        extract_sample(first, scratch.begin(), page_samples, plan.sample, single.begin());
+        packed = single.begin();
+      }
+      float* to = reinterpret_cast<float*>(slice);
+      if (first.format == SAMPLEFORMAT_IEEEFP && first.bits == 32) {
+        std::memcpy(to, packed, page_samples * sizeof(float));
+      } else {
+        convert_to_float(first, packed, page_samples, to);
+      }
+    });
+    for (const std::string& w : t.messages.warnings) {
+      library_warnings.push_back(t.path.string() + ": libtiff: " + w);
     }
   }
   scratch = {};
+  single = {};
 
   // Spacing: the first page's resolution tags and ImageJ's z spacing, in µm for inch/cm units.
-  if (!TIFFSetDirectory(tif.get(), 0)) {
-    fail(ErrorCategory::io, path, "cannot re-read page 0 (" + reason(messages) + ")");
+  if (!TIFFSetDirectory(t0.tif.get(), 0)) {
+    fail(ErrorCategory::io, t0.path, "cannot re-read page 0 (" + reason(t0.messages) + ")");
   }
   float x_res = 0.0f, y_res = 0.0f;
-  const bool has_x = TIFFGetField(tif.get(), TIFFTAG_XRESOLUTION, &x_res) == 1;
-  const bool has_y = TIFFGetField(tif.get(), TIFFTAG_YRESOLUTION, &y_res) == 1;
-  const double scale = unit_scale(tif.get());
+  const bool has_x = TIFFGetField(t0.tif.get(), TIFFTAG_XRESOLUTION, &x_res) == 1;
+  const bool has_y = TIFFGetField(t0.tif.get(), TIFFTAG_YRESOLUTION, &y_res) == 1;
+  const double scale = unit_scale(t0.tif.get());
+  std::uint16_t res_unit = RESUNIT_INCH;
+  TIFFGetFieldDefaulted(t0.tif.get(), TIFFTAG_RESOLUTIONUNIT, &res_unit);
   double sx = 1.0, sy = 1.0;
+  double fx = 1.0, fy = 1.0, fz = 1.0;  // as the file states them
+  const SpacingSource xy = (has_x || has_y) ? SpacingSource::file : SpacingSource::none;
   if (has_x || has_y) {
-    sx = scale / static_cast<double>(has_x ? x_res : y_res);
-    sy = scale / static_cast<double>(has_y ? y_res : x_res);
+    fx = 1.0 / static_cast<double>(has_x ? x_res : y_res);
+    fy = 1.0 / static_cast<double>(has_y ? y_res : x_res);
+    sx = scale * fx;
+    sy = scale * fy;
     out.spacing_from_file = true;
   }
   // Without a z spacing the voxels are taken to be cubic (z = x).
   double sz = sx;
+  fz = fx;
+  SpacingSource zs = xy == SpacingSource::file ? SpacingSource::assumed : SpacingSource::none;
   if (imagej.spacing) {
+    fz = *imagej.spacing;
     sz = *imagej.spacing * ((has_x || has_y) ? scale : 1.0);
     out.spacing_from_file = true;
+    zs = SpacingSource::file;
+  } else if (xy == SpacingSource::file) {
+    out.spacing_note = "no z spacing in the file; z = x";
   }
+  out.spacing_origin = imagej.spacing ? "resolution tags, ImageJ spacing" : "resolution tags";
+  const std::size_t warnings_before = out.warnings.size();
   out.spacing = io_detail::usable_spacing(path, "resolution tags and ImageJ spacing (x, y, z)", sx,
                                           sy, sz, out.warnings);
+  if (out.warnings.size() != warnings_before) {
+    out.spacing_source = {SpacingSource::none, SpacingSource::none, SpacingSource::none};
+    out.spacing_note.clear();
+  } else {
+    out.spacing_source = {xy, xy, zs};
+    out.file_spacing = {static_cast<float>(fx), static_cast<float>(fy), static_cast<float>(fz)};
+    if (res_unit == RESUNIT_INCH && (has_x || has_y)) {
+      out.file_unit = "inch";
+    } else if (res_unit == RESUNIT_CENTIMETER) {
+      out.file_unit = "cm";
+    } else {
+      out.file_unit = imagej.unit;  // ImageJ writes unit "none" and names the unit here
+    }
+  }
 
   if (keep && first.bits == 8) {
     out.volume = data8.to_volume(dims);
@@ -585,8 +877,7 @@ LoadedVolume read_tiff_stack(const fs::path& path) {
     if (!keep)
       out.warnings.push_back(io_detail::conversion_warning(path, "the stack", out.stored_type));
   }
-  for (const std::string& w : messages.warnings)
-    out.warnings.push_back(path.string() + ": libtiff: " + w);
+  for (std::string& w : library_warnings) out.warnings.push_back(std::move(w));
   return out;
 }
 
@@ -717,7 +1008,10 @@ namespace volren {
 
 bool have_tiff() noexcept { return false; }
 
-LoadedVolume read_tiff_stack(const std::filesystem::path& path) {
+LoadedVolume read_tiff_stack(const std::filesystem::path& path, const VolumePick&) {
+  io_detail::throw_format_unavailable(path, "TIFF", "libtiff-dev");
+}
+std::vector<std::filesystem::path> tiff_slice_files(const std::filesystem::path& path) {
   io_detail::throw_format_unavailable(path, "TIFF", "libtiff-dev");
 }
 void write_tiff_stack(const std::filesystem::path& path, const Volume&, const Vec3*) {

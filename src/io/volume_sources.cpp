@@ -149,6 +149,23 @@ std::string conversion_warning(const fs::path& file, const std::string& what,
          " samples; converted to float32 (values kept as numbers, not normalized to [0, 1])";
 }
 
+std::size_t picked_index(const fs::path& file, const std::optional<std::size_t>& value,
+                         std::size_t extent, const std::string& key, const std::string& choices,
+                         bool first_when_unset) {
+  const std::string range = extent == 1 ? "0" : "0.." + std::to_string(extent - 1);
+  const std::string has = file.string() + " has " + std::to_string(extent) + " " + choices;
+  if (!value) {
+    if (extent <= 1 || first_when_unset) return 0;
+    throw Error(ErrorCategory::invalid_argument, key,
+                has + "; pick one with \"" + key + "\": " + range);
+  }
+  if (*value >= extent) {
+    throw Error(ErrorCategory::invalid_argument, key,
+                "must be in " + range + " (" + has + "), got " + std::to_string(*value));
+  }
+  return *value;
+}
+
 void throw_format_unavailable(const fs::path& file, const char* format, const char* package) {
   throw Error(ErrorCategory::unsupported, file.string(),
               std::string("this volren was built without ") + format + " support (install " +
@@ -180,8 +197,34 @@ Dims dims_value(const json& j, const std::string& path) {
   return {d[0], d[1], d[2]};
 }
 
+// An index of a pick: an integer in [0, 2^31).
+std::size_t pick_value(const json& j, const std::string& path) {
+  return static_cast<std::size_t>(json_fields::integer(j, path, 0, (std::int64_t{1} << 31) - 1));
+}
+
+VolumePick pick_of(std::string_view kind, const json& j, const std::string& path) {
+  VolumePick pick;
+  if (const auto it = j.find("channel"); it != j.end()) {
+    pick.channel = pick_value(*it, member(path, "channel"));
+  }
+  if (const auto it = j.find("time"); it != j.end()) {
+    pick.time = pick_value(*it, member(path, "time"));
+  }
+  if (const auto it = j.find("index"); it != j.end()) {
+    const std::string at = member(path, "index");
+    const json& list = json_fields::array_at(*it, at);
+    if (list.size() > 32)
+      fail(at, "has " + std::to_string(list.size()) + " entries; HDF5 has at most 32 axes");
+    pick.index.emplace();
+    for (std::size_t i = 0; i < list.size(); ++i)
+      pick.index->push_back(pick_value(list[i], element(at, i)));
+  }
+  (void)kind;
+  return pick;
+}
+
 LoadedVolume read_entry(std::string_view kind, const fs::path& file, const json& j,
-                        const std::string& path, std::string& dataset) {
+                        const std::string& path, std::string& dataset, const VolumePick& pick) {
   if (kind == "hdf5") {
     if (const auto it = j.find("dataset"); it != j.end()) {
       dataset = string_at(*it, member(path, "dataset"));
@@ -203,11 +246,11 @@ LoadedVolume read_entry(std::string_view kind, const fs::path& file, const json&
       }
       dataset = names.front();
     }
-    return read_hdf5(file, dataset);
+    return read_hdf5(file, dataset, pick);
   }
-  if (kind == "tiff") return read_tiff_stack(file);
+  if (kind == "tiff") return read_tiff_stack(file, pick);
   if (kind == "nrrd") return read_nrrd(file);
-  return read_nifti(file);
+  return read_nifti(file, pick);
 }
 
 }  // namespace
@@ -228,12 +271,19 @@ LoadedVolume load_file_volume(const json& j, const std::string& path, const fs::
   if (kind.empty()) fail(path, "names no file volume source");
   for (const auto& item : j.items()) {
     const std::string& key = item.key();
-    const bool known = key == kind || key == "dims" || (kind == "hdf5" && key == "dataset");
+    // The keys that pick a volume (VolumePick): HDF5 by index, TIFF and NIfTI by channel/time.
+    const bool picks = kind == "hdf5"   ? key == "index"
+                       : kind == "nrrd" ? false
+                                        : key == "channel" || key == "time";
+    const bool known =
+        key == kind || key == "dims" || picks || (kind == "hdf5" && key == "dataset");
     if (!known) {
       fail(member(path, key), "unknown key for a" + std::string(kind == "hdf5" ? "n " : " ") +
                                   std::string(kind) +
                                   " volume; expected one of: " + std::string(kind) +
-                                  (kind == "hdf5" ? ", dataset, dims" : ", dims"));
+                                  (kind == "hdf5"   ? ", dataset, index, dims"
+                                   : kind == "nrrd" ? ", dims"
+                                                    : ", channel, time, dims"));
     }
   }
   const std::string file_path = member(path, kind);
@@ -245,13 +295,21 @@ LoadedVolume load_file_volume(const json& j, const std::string& path, const fs::
   fs::path file(name);
   if (file.is_relative()) file = base_dir / file;
 
+  const VolumePick pick = pick_of(kind, j, path);
   LoadedVolume loaded;
   std::string dataset;
   try {
-    loaded = read_entry(kind, file, j, path, dataset);
+    loaded = read_entry(kind, file, j, path, dataset, pick);
   } catch (const Error& e) {
-    // Keep errors that already name a key of this entry; otherwise prefix the key path.
+    // Keep errors that already name a key of this entry; a pick's error names its key
+    // ("channel", "index[0]"); otherwise prefix the file's key path.
     if (e.argument().rfind(path, 0) == 0) throw;
+    for (const char* key : {"channel", "time", "index"}) {
+      const std::string& a = e.argument();
+      if (a == key || (a.rfind(std::string(key) + "[", 0) == 0)) {
+        throw Error(e.category(), path + "." + a, e.rule());
+      }
+    }
     throw Error(e.category(), file_path, e.what());
   }
   if (expected && !(*expected == loaded.volume.dims())) {
@@ -265,6 +323,7 @@ LoadedVolume load_file_volume(const json& j, const std::string& path, const fs::
   source.file = name;
   source.dataset = std::move(dataset);
   source.dims = expected;
+  source.pick = pick;
   return loaded;
 }
 

@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <new>
 #include <nlohmann/json_fwd.hpp>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <string_view>
@@ -162,6 +163,14 @@ Vec3 usable_spacing(const std::filesystem::path& file, const std::string& source
 /// The warning every reader gives when it converts samples to float32.
 std::string conversion_warning(const std::filesystem::path& file, const std::string& what,
                                const std::string& stored_type);
+
+/// The index a VolumePick asks for on an axis of `extent` choices (`key` "channel", "time";
+/// `choices` says what they are: "channels (ImageJ)"). Unset reads 0 when extent is 1 or
+/// `first_when_unset`; otherwise, and when the value is >= extent, throws
+/// Error(invalid_argument, key, ...) naming `file`, the extent and the valid range.
+std::size_t picked_index(const std::filesystem::path& file, const std::optional<std::size_t>& value,
+                         std::size_t extent, const std::string& key, const std::string& choices,
+                         bool first_when_unset);
 
 /// Thrown by readers and writers of a format this build lacks.
 [[noreturn]] void throw_format_unavailable(const std::filesystem::path& file, const char* format,
