@@ -60,107 +60,16 @@ std::string number(double v) {
   return s.str();
 }
 
-// Value range of the samples as stored (integers for uint8/uint16, not normalized), NaN and
-// Inf left out and counted.
-std::string range_text(const volren::Volume& v) {
-  double lo = std::numeric_limits<double>::infinity();
-  double hi = -lo;
-  std::size_t nonfinite = 0;
-  const auto scan = [&](auto span) {
-    for (auto x : span) {
-      const double d = static_cast<double>(x);
-      if (!std::isfinite(d)) {
-        ++nonfinite;
-        continue;
-      }
-      lo = std::min(lo, d);
-      hi = std::max(hi, d);
-    }
-  };
-  switch (v.type()) {
-    case volren::SampleType::float32:
-      scan(v.view<float>());
-      break;
-    case volren::SampleType::uint16:
-      scan(v.view<std::uint16_t>());
-      break;
-    case volren::SampleType::uint8:
-      scan(v.view<std::uint8_t>());
-      break;
+int run_info(const std::string& file, const std::string& dataset, bool json) {
+  if (format_of(file) == Format::raw) {
+    throw volren::Error(volren::ErrorCategory::invalid_argument, file,
+                        "raw files record no dims or type; nothing to report");
   }
-  std::string out = lo <= hi ? "range [" + number(lo) + ", " + number(hi) + "]" : "range none";
-  if (nonfinite > 0) out += ", " + std::to_string(nonfinite) + " NaN/Inf samples";
-  return out;
-}
-
-std::string describe(const volren::LoadedVolume& loaded, const char* spacing_source) {
-  const volren::Dims d = loaded.volume.dims();
-  std::string type = loaded.stored_type;
-  if (type != volren::to_string(loaded.volume.type())) {
-    type += " (read as " + std::string(volren::to_string(loaded.volume.type())) + ")";
-  }
-  const volren::Vec3 s = loaded.spacing;
-  return "dims " + std::to_string(d.x) + " x " + std::to_string(d.y) + " x " + std::to_string(d.z) +
-         " (x, y, z), " + type + ", spacing " + number(s.x) + " " + number(s.y) + " " +
-         number(s.z) + " (x, y, z; " +
-         (loaded.spacing_from_file ? spacing_source : "not in the file") + "), " +
-         range_text(loaded.volume);
-}
-
-void print_warnings(const volren::LoadedVolume& loaded) {
-  for (const std::string& w : loaded.warnings) std::cerr << "volren: warning: " << w << "\n";
-}
-
-int run_info(const std::string& file, const std::string& dataset) {
-  const Format format = format_of(file);
-  if (format != Format::hdf5 && !dataset.empty()) {
-    throw volren::Error(volren::ErrorCategory::invalid_argument, "--dataset",
-                        "only HDF5 files have datasets; " + file + " is not one");
-  }
-  switch (format) {
-    case Format::hdf5: {
-      std::vector<std::string> names =
-          dataset.empty() ? volren::list_hdf5_datasets(file) : std::vector<std::string>{dataset};
-      std::cout << file << ": HDF5, " << names.size()
-                << (names.size() == 1 ? " dataset" : " datasets") << "\n";
-      for (const std::string& name : names) {
-        try {
-          const volren::LoadedVolume loaded = volren::read_hdf5(file, name);
-          print_warnings(loaded);
-          std::cout << "  " << name << ": " << describe(loaded, "element_size_um") << "\n";
-        } catch (const volren::Error& e) {
-          // A file may hold tables, strings or 4-D data next to its volumes: list them too.
-          if (!dataset.empty() || e.category() != volren::ErrorCategory::unsupported) throw;
-          std::cout << "  " << name << ": not a volume (" << e.what() << ")\n";
-        }
-      }
-      return 0;
-    }
-    case Format::tiff:
-    case Format::nrrd:
-    case Format::nifti: {
-      const char* name = format == Format::tiff   ? "TIFF stack"
-                         : format == Format::nrrd ? "NRRD"
-                                                  : "NIfTI";
-      const char* source = format == Format::tiff   ? "resolution tags / ImageJ"
-                           : format == Format::nrrd ? "axis spacings"
-                                                    : "pixdim";
-      const volren::LoadedVolume loaded = format == Format::tiff   ? volren::read_tiff_stack(file)
-                                          : format == Format::nrrd ? volren::read_nrrd(file)
-                                                                   : volren::read_nifti(file);
-      print_warnings(loaded);
-      std::cout << file << ": " << name << "\n  " << describe(loaded, source) << "\n";
-      return 0;
-    }
-    case Format::raw:
-      throw volren::Error(volren::ErrorCategory::invalid_argument, file,
-                          "raw files record no dims or type; nothing to report");
-    case Format::unknown:
-      break;
-  }
-  throw volren::Error(volren::ErrorCategory::invalid_argument, file,
-                      "unknown file type; expected .h5/.hdf5, .tif/.tiff, .nrrd/.nhdr or "
-                      ".nii/.nii.gz/.hdr");
+  std::vector<std::string> warnings;
+  const std::string report = volren::describe_volume_file(file, dataset, json, warnings);
+  for (const std::string& w : warnings) std::cerr << "volren: warning: " << w << "\n";
+  std::cout << report;
+  return 0;
 }
 
 int run_lut(const std::string& out, int size, double g, const std::string& convention,
@@ -198,6 +107,7 @@ int run_lut(const std::string& out, int size, double g, const std::string& conve
 struct IoCommands::Args {
   std::string info_file;
   std::string info_dataset;
+  bool info_json = false;
   std::string lut_out;
   int lut_size = 64;
   double lut_g = 0.8;
@@ -206,10 +116,16 @@ struct IoCommands::Args {
 };
 
 IoCommands::IoCommands(CLI::App& app) : args_(std::make_unique<Args>()) {
-  info_ = app.add_subcommand(
-      "info", "Describe a volume file: dims, type, spacing, value range (every dataset of HDF5)");
-  info_->add_option("file", args_->info_file, "HDF5, TIFF, NRRD or NIfTI file")->required();
+  info_ = app.add_subcommand("info",
+                             "Describe a volume file: what it holds (channels, time points, "
+                             "datasets), how to pick each, dims, type, spacing, value range");
+  info_
+      ->add_option("file", args_->info_file,
+                   "HDF5, TIFF (or a folder or pattern of TIFF slices), NRRD or NIfTI file")
+      ->required();
   info_->add_option("--dataset", args_->info_dataset, "Only this HDF5 dataset");
+  info_->add_flag("--json", args_->info_json,
+                  "Print the report as one JSON object (docs/formats.md)");
 
   lut_ = app.add_subcommand("lut", "Write a Henyey-Greenstein illumination table (SPEC §7)");
   lut_->add_option("out", args_->lut_out,
@@ -233,7 +149,9 @@ IoCommands::~IoCommands() = default;
 bool IoCommands::selected() const { return info_->parsed() || lut_->parsed(); }
 
 int IoCommands::run() const {
-  if (info_->parsed()) return run_info(args_->info_file, args_->info_dataset);
+  if (info_->parsed()) {
+    return run_info(args_->info_file, args_->info_dataset, args_->info_json);
+  }
   return run_lut(args_->lut_out, args_->lut_size, args_->lut_g, args_->lut_convention,
                  args_->lut_verbose);
 }

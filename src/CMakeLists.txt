@@ -38,6 +38,7 @@ add_library(volren STATIC
   io/nrrd.cpp
   io/nifti.cpp
   io/volume_sources.cpp
+  io/file_info.cpp
   frames/render_file.cpp
   frames/sequence.cpp
   frames/stereo.cpp

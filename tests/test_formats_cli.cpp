@@ -118,7 +118,7 @@ TEST(FormatsCli, InfoForEachFormatAndItsErrors) {
     // code(i, j, k) = i + 8j + 32k over 5 x 3 x 4: 0 .. 4 + 16 + 96.
     EXPECT_TRUE(contains(r.out,
                          "TIFF stack\n  dims 5 x 3 x 4 (x, y, z), uint16, spacing 0.5 0.25 "
-                         "2 (x, y, z; resolution tags / ImageJ), range [1000, 1116]"))
+                         "2 (x, y, z; resolution tags, ImageJ spacing), range [1000, 1116]"))
         << r.out;
   }
   if (volren::have_nrrd()) {
