@@ -16,9 +16,9 @@
 #include <initializer_list>
 #include <map>
 #include <nlohmann/json_fwd.hpp>
-#include <ranges>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "model/echo.hpp"
 #include "volren/math.hpp"
@@ -94,7 +94,11 @@ const Volume& volume_ref(const json& j, std::string_view path,
 
 template <class Map>
 std::string key_list(const Map& map) {
-  return map.empty() ? std::string("none") : detail::printable_list(std::views::keys(map));
+  // A plain copy of the keys: clang's std::views::keys rejects libstdc++ 12's map.
+  std::vector<std::string_view> keys;
+  keys.reserve(map.size());
+  for (const auto& entry : map) keys.emplace_back(entry.first);
+  return keys.empty() ? std::string("none") : detail::printable_list(keys);
 }
 
 }  // namespace volren::json_fields
