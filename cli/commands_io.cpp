@@ -104,7 +104,8 @@ std::string describe(const volren::LoadedVolume& loaded, const char* spacing_sou
          " (x, y, z), " + type + ", spacing " + number(s.x) + " " + number(s.y) + " " +
          number(s.z) + " (x, y, z; " +
          (loaded.spacing_from_file ? spacing_source : "not in the file") + "), " +
-         range_text(loaded.volume);
+         range_text(loaded.volume) + ", auto window [" + number(loaded.volume.auto_window().lo) +
+         ", " + number(loaded.volume.auto_window().hi) + "]";
 }
 
 void print_warnings(const volren::LoadedVolume& loaded) {

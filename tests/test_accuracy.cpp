@@ -206,6 +206,15 @@ Pass build_pass(const PassConfig& c, std::mt19937& rng) {
   p.factors.absorption = c.absorption == Role::constant ? uniform(1.0, 3.0) : uniform(3.0, 12.0);
   p.factors.emission = uniform(0.5, 3.0);
   p.factors.reflection = uniform(0.5, 2.0);
+  // Integer volumes hold the field times the type's maximum (make_volume) and sample in those
+  // stored units (SPEC §1); the factors bring their samples back to the field's range.
+  const auto unit_of = [](const Volume& v) {
+    return v.type() == SampleType::uint8 ? 255.0f
+                                         : (v.type() == SampleType::uint16 ? 65535.0f : 1.0f);
+  };
+  p.factors.emission /= unit_of(*p.emission);
+  p.factors.absorption /= unit_of(*p.absorption);
+  p.factors.reflection /= unit_of(p.reflection);
   p.color = {uniform(0.3, 1.0), uniform(0.3, 1.0), uniform(0.3, 1.0)};
   p.opacity_threshold = c.tau;
   p.element_size = c.element_size;

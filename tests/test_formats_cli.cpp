@@ -120,6 +120,9 @@ TEST(FormatsCli, InfoForEachFormatAndItsErrors) {
                          "TIFF stack\n  dims 5 x 3 x 4 (x, y, z), uint16, spacing 0.5 0.25 "
                          "2 (x, y, z; resolution tags / ImageJ), range [1000, 1116]"))
         << r.out;
+    // 60 values: the 0.5th and 99.5th percentile ranks floor(0.005 * 59) = 0 and
+    // ceil(0.995 * 59) = 59 are the smallest and the largest.
+    EXPECT_TRUE(contains(r.out, "range [1000, 1116], auto window [1000, 1116]\n")) << r.out;
   }
   if (volren::have_nrrd()) {
     volren::write_nrrd(dir / "v.nrrd", u16);

@@ -279,12 +279,12 @@ void raw_round_trip(std::vector<T> data, double scale) {
 }
 
 TEST(IoRaw, RoundTripUint8) {
-  raw_round_trip<std::uint8_t>({0, 1, 2, 3, 50, 100, 128, 200, 250, 251, 254, 255}, 255.0);
+  // Every type samples in its stored units (SPEC §1): Volume::at gives the integers back.
+  raw_round_trip<std::uint8_t>({0, 1, 2, 3, 50, 100, 128, 200, 250, 251, 254, 255}, 1.0);
 }
 
 TEST(IoRaw, RoundTripUint16) {
-  raw_round_trip<std::uint16_t>({0, 1, 258, 4096, 30000, 40000, 65535, 7, 9, 11, 13, 0x8001},
-                                65535.0);
+  raw_round_trip<std::uint16_t>({0, 1, 258, 4096, 30000, 40000, 65535, 7, 9, 11, 13, 0x8001}, 1.0);
 }
 
 TEST(IoRaw, RoundTripFloat32) {

@@ -98,6 +98,31 @@ TEST(Masks, MatchFloat64Reference) {
   std::cout << "[ masks ] max relative L2 error " << worst << "\n";
 }
 
+TEST(Masks, Uint8LabelsThresholdInStoredUnits) {
+  // A uint8 label volume of 0s and 1s with threshold 0.5 selects the 1s (SPEC §1: the label 1
+  // samples as 1, not 1/255): it renders as the same labels stored as float32 do.
+  const Dims d{10, 6, 5};
+  std::vector<std::uint8_t> labels(d.count());
+  for (std::size_t k = 0; k < d.z; ++k)
+    for (std::size_t j = 0; j < d.y; ++j)
+      for (std::size_t i = 0; i < d.x; ++i) labels[i + d.x * (j + d.y * k)] = i >= d.x / 2;
+  const std::vector<float> labels_f(labels.begin(), labels.end());
+  const Volume e = smooth_volume({16, 14, 12}, 11, 50.0f);
+  Pass u8 = base_pass(e), f32 = base_pass(e), plain = base_pass(e);
+  u8.masks.push_back({Mask::threshold(Volume::from_vector(d, labels), 0.5f), {0.0f, 0.0f, 1.0f}});
+  f32.masks.push_back(
+      {Mask::threshold(Volume::from_vector(d, labels_f), 0.5f), {0.0f, 0.0f, 1.0f}});
+  Renderer renderer({.backend = Backend::cpu});
+  const Image a = renderer.render(u8, test_camera(0), 24, 18);
+  const Image b = renderer.render(f32, test_camera(0), 24, 18);
+  const Image c = renderer.render(plain, test_camera(0), 24, 18);
+  EXPECT_EQ(std::memcmp(a.rgba.data(), b.rgba.data(), a.rgba.size() * sizeof(float)), 0);
+  // The 1s are removed (factors 0 inside): less light than without the mask.
+  double sum_a = 0.0, sum_c = 0.0;
+  for (std::size_t k = 0; k < a.rgba.size(); k += 4) sum_a += a.rgba[k + 3], sum_c += c.rgba[k + 3];
+  EXPECT_LT(sum_a, 0.8 * sum_c);
+}
+
 TEST(Masks, UnitFactorsChangeNothing) {
   const Volume e = smooth_volume({20, 16, 14}, 8, 50.0f);
   Pass plain = base_pass(e);

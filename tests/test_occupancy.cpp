@@ -35,23 +35,12 @@ struct Expected {
   float uniform;  ///< the uniform cell's value, else 0
 };
 
-/// Voxel (i, j, k) as stored, and as the sampler reads it (uint16 and uint8 multiplied by
-/// 1/65535 and 1/255 in float).
+/// Voxel (i, j, k) as stored, and as the sampler reads it (every type in its stored units,
+/// SPEC §1).
 struct Voxels {
   const Volume& v;
   Dims n;
-  float sampled(long i, long j, long k) const {
-    const float raw = static_cast<float>(stored(i, j, k));
-    switch (v.type()) {
-      case SampleType::float32:
-        return raw;
-      case SampleType::uint16:
-        return raw * (1.0f / 65535.0f);
-      case SampleType::uint8:
-        break;
-    }
-    return raw * (1.0f / 255.0f);
-  }
+  float sampled(long i, long j, long k) const { return static_cast<float>(stored(i, j, k)); }
   double stored(long i, long j, long k) const {
     const std::size_t idx = i + n.x * (j + n.y * static_cast<std::size_t>(k));
     switch (v.type()) {

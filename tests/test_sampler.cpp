@@ -113,27 +113,45 @@ TEST(Sampler, TrilinearWeightsByHand) {
   EXPECT_NEAR(sample_trilinear(v2, {0.375f, 0.5f, 0.625f}), expected, 1e-6f);
 }
 
-TEST(Sampler, Uint8IsNormalizedBy255) {
-  // x: 0, 51, 255 -> 0, 0.2, 1.
+TEST(Sampler, Uint8SamplesInStoredUnits) {
+  // x: 0, 51, 255 (SPEC §1: stored units).
   const std::vector<std::uint8_t> d = {0, 51, 255};
   const VolumeView v{d.data(), SampleType::uint8, 3, 1, 1};
   EXPECT_NEAR(sample_trilinear(v, {centre(0, 3), 0.5f, 0.5f}), 0.0f, 1e-7f);
-  EXPECT_NEAR(sample_trilinear(v, {centre(1, 3), 0.5f, 0.5f}), 0.2f, 1e-6f);
-  EXPECT_NEAR(sample_trilinear(v, {centre(2, 3), 0.5f, 0.5f}), 1.0f, 1e-6f);
-  EXPECT_NEAR(sample_trilinear(v, {2.0f / 3.0f, 0.5f, 0.5f}), 0.6f, 1e-6f);
-  EXPECT_NEAR(sample_trilinear(v, {5.0f, -3.0f, 7.0f}), 1.0f, 1e-6f);
+  EXPECT_NEAR(sample_trilinear(v, {centre(1, 3), 0.5f, 0.5f}), 51.0f, 1e-4f);
+  EXPECT_NEAR(sample_trilinear(v, {centre(2, 3), 0.5f, 0.5f}), 255.0f, 1e-4f);
+  EXPECT_NEAR(sample_trilinear(v, {2.0f / 3.0f, 0.5f, 0.5f}), 153.0f, 1e-4f);  // (51 + 255) / 2
+  EXPECT_NEAR(sample_trilinear(v, {5.0f, -3.0f, 7.0f}), 255.0f, 1e-4f);
 }
 
-TEST(Sampler, Uint16IsNormalizedBy65535) {
-  // z: 13107 (= 0.2 * 65535), 65535, 0.
+TEST(Sampler, Uint16SamplesInStoredUnits) {
+  // z: 13107, 65535, 0 (SPEC §1: a uint16 voxel samples as its stored value).
   const std::vector<std::uint16_t> d = {13107, 65535, 0};
   const VolumeView v{d.data(), SampleType::uint16, 1, 1, 3};
-  EXPECT_NEAR(sample_trilinear(v, {0.5f, 0.5f, centre(0, 3)}), 0.2f, 1e-6f);
-  EXPECT_NEAR(sample_trilinear(v, {0.5f, 0.5f, centre(1, 3)}), 1.0f, 1e-6f);
-  EXPECT_NEAR(sample_trilinear(v, {0.5f, 0.5f, 0.5f}), 1.0f, 1e-6f);
-  EXPECT_NEAR(sample_trilinear(v, {0.5f, 0.5f, 1.0f / 3.0f}), 0.6f, 1e-6f);
-  EXPECT_NEAR(sample_trilinear(v, {0.5f, 0.5f, 2.0f / 3.0f}), 0.5f, 1e-6f);
+  EXPECT_NEAR(sample_trilinear(v, {0.5f, 0.5f, centre(0, 3)}), 13107.0f, 1e-2f);
+  EXPECT_NEAR(sample_trilinear(v, {0.5f, 0.5f, centre(1, 3)}), 65535.0f, 1e-2f);
+  EXPECT_NEAR(sample_trilinear(v, {0.5f, 0.5f, 0.5f}), 65535.0f, 1e-2f);
+  // Half way between the voxel centres: the means (13107 + 65535) / 2 and 65535 / 2.
+  EXPECT_NEAR(sample_trilinear(v, {0.5f, 0.5f, 1.0f / 3.0f}), 39321.0f, 1e-2f);
+  EXPECT_NEAR(sample_trilinear(v, {0.5f, 0.5f, 2.0f / 3.0f}), 32767.5f, 1e-2f);
   EXPECT_NEAR(sample_trilinear(v, {0.5f, 0.5f, 1.0f}), 0.0f, 1e-6f);
+}
+
+TEST(Sampler, SameNumbersSampleAlikeInEveryType) {
+  // 3 x 2 x 2 voxels holding the integers 0..250 stored as uint8, uint16 and float32.
+  const std::vector<std::uint8_t> d8 = {0, 17, 250, 3, 99, 128, 200, 1, 64, 33, 7, 255};
+  const std::vector<std::uint16_t> d16(d8.begin(), d8.end());
+  const std::vector<float> d32(d8.begin(), d8.end());
+  const VolumeView v8{d8.data(), SampleType::uint8, 3, 2, 2};
+  const VolumeView v16{d16.data(), SampleType::uint16, 3, 2, 2};
+  const VolumeView v32{d32.data(), SampleType::float32, 3, 2, 2};
+  for (Vec3 q : {Vec3{0.1f, 0.2f, 0.3f}, Vec3{0.5f, 0.5f, 0.5f}, Vec3{0.77f, 0.41f, 0.93f},
+                 Vec3{centre(2, 3), centre(1, 2), centre(0, 2)}}) {
+    const float f = sample_trilinear(v32, q);
+    EXPECT_NEAR(sample_trilinear(v8, q), f, 1e-6f * std::abs(f));
+    EXPECT_NEAR(sample_trilinear(v16, q), f, 1e-6f * std::abs(f));
+  }
+  EXPECT_EQ(sample_trilinear(v8, {centre(2, 3), centre(1, 2), centre(1, 2)}), 255.0f);
 }
 
 TEST(Sampler, SingleVoxelIsConstant) {
@@ -143,7 +161,7 @@ TEST(Sampler, SingleVoxelIsConstant) {
     EXPECT_EQ(sample_trilinear(v, q), 0.625f);
   const std::vector<std::uint8_t> d8 = {255};
   const VolumeView v8{d8.data(), SampleType::uint8, 1, 1, 1};
-  EXPECT_NEAR(sample_trilinear(v8, {0.2f, 0.9f, 0.4f}), 1.0f, 1e-7f);
+  EXPECT_EQ(sample_trilinear(v8, {0.2f, 0.9f, 0.4f}), 255.0f);
 }
 
 TEST(Sampler, FlatAxisIgnoresItsCoordinate) {
@@ -180,10 +198,12 @@ TEST(Sampler, MatchesFloat64ReferenceAtRandomPoints) {
     const Vec3 q{coord(rng), coord(rng), coord(rng)};
     EXPECT_NEAR(sample_trilinear({f.data(), SampleType::float32, 5, 4, 3}, q),
                 volren::test::reference_sample(vf, q.x, q.y, q.z), 2e-6);
+    // Integer types sample in stored units (up to 65535): float rounding relative to the type's
+    // maximum.
     EXPECT_NEAR(sample_trilinear({u16.data(), SampleType::uint16, 5, 4, 3}, q),
-                volren::test::reference_sample(v16, q.x, q.y, q.z), 1e-6);
+                volren::test::reference_sample(v16, q.x, q.y, q.z), 65535.0 * 1e-6);
     EXPECT_NEAR(sample_trilinear({u8.data(), SampleType::uint8, 5, 4, 3}, q),
-                volren::test::reference_sample(v8, q.x, q.y, q.z), 1e-6);
+                volren::test::reference_sample(v8, q.x, q.y, q.z), 255.0 * 1e-6);
   }
 }
 

@@ -90,8 +90,8 @@ TEST(SceneParse, FullSceneValues) {
   EXPECT_TRUE(p0.reflection.same_as(s.volumes.at("half")));
   EXPECT_EQ(p0.emission->dims(), (volren::Dims{4, 3, 2}));
   EXPECT_EQ(p0.emission->type(), volren::SampleType::uint8);
-  EXPECT_FLOAT_EQ(p0.emission->at(3, 2, 1), 230.0f / 255.0f);  // i = 3 + 4*(2 + 3*1) = 23
-  EXPECT_FLOAT_EQ(p0.emission->at(1, 1, 0), 50.0f / 255.0f);   // i = 5
+  EXPECT_FLOAT_EQ(p0.emission->at(3, 2, 1), 230.0f);  // i = 3 + 4*(2 + 3*1) = 23
+  EXPECT_FLOAT_EQ(p0.emission->at(1, 1, 0), 50.0f);   // i = 5
   EXPECT_FLOAT_EQ(p0.factors.emission, 2.0f);
   EXPECT_FLOAT_EQ(p0.factors.absorption, 0.5f);
   EXPECT_FLOAT_EQ(p0.factors.reflection, 3.0f);
@@ -185,7 +185,7 @@ TEST(SceneLoad, RelativePathsResolveAgainstTheSceneFile) {
       "volumes": {"b": {"raw": "data/brain.raw", "dims": [4, 3, 2], "type": "uint8"}},
       "passes": [{"emission": "b", "absorption": "b"}]})");
   const Scene s = volren::load_scene(dir / "scene.json");
-  EXPECT_FLOAT_EQ(s.volumes.at("b").at(2, 0, 0), 20.0f / 255.0f);
+  EXPECT_FLOAT_EQ(s.volumes.at("b").at(2, 0, 0), 20.0f);
 
   try {
     volren::load_scene(dir / "missing.json");

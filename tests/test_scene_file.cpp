@@ -192,7 +192,7 @@ TEST(SceneFile, RelativeFilesResolveAgainstTheSceneFile) {
       "volumes": {"v": {"raw": "v.raw", "dims": [2, 1, 1], "type": "uint8"}},
       "passes": [{"emission": "v", "absorption": "v"}]})");
   const Scene s = SceneFile::load(path).scene();
-  EXPECT_FLOAT_EQ(s.volumes.at("v").at(1, 0, 0), 32.0f / 255.0f);
+  EXPECT_FLOAT_EQ(s.volumes.at("v").at(1, 0, 0), 32.0f);
   const volren::RawSource expected{
       "v.raw", {2, 1, 1}, volren::SampleType::uint8, volren::Endian::little};
   EXPECT_EQ(std::get<volren::RawSource>(s.sources.at("v")), expected);  // as written
@@ -485,6 +485,45 @@ constexpr const char* kHandSceneWritten = R"({
   "output": {"gamma": 0.5}
 }
 )";
+
+TEST(SceneKeys, WindowsAndGradientModesRoundTrip) {
+  ScratchDir dir;
+  dir.write("v.raw", std::string("\x00\xff", 2));
+  const Scene s = volren::parse_scene(R"({"image": {"width": 8, "height": 6},
+    "volumes": {"v": {"raw": "v.raw", "dims": [2, 1, 1], "type": "uint8", "window": [10, 250.5]},
+                "a": {"phantom": {"channel": "anatomy", "size": [8, 8, 8]}, "window": "auto"},
+                "b": {"phantom": {"channel": "anatomy", "size": [8, 8, 8]}},
+                "c": {"constant": 3000, "window": [1000, 5000]}},
+    "passes": [{"emission": "v", "absorption": "a", "gradient": "on_the_fly_original"},
+               {"emission": "b", "absorption": "c"}]})",
+                                      dir.path());
+  EXPECT_EQ(s.volumes.at("v").window(), (volren::Window{10.0, 250.5}));
+  EXPECT_EQ(s.volumes.at("c").window(), (volren::Window{1000.0, 5000.0}));
+  EXPECT_TRUE(s.volumes.at("a").window()->is_automatic);
+  // The same phantom channel without a window keeps none: a window belongs to its entry.
+  EXPECT_FALSE(s.volumes.at("b").window().has_value());
+  EXPECT_EQ(s.passes[0].gradient_mode, volren::GradientMode::on_the_fly_original);
+  EXPECT_EQ(s.passes[1].gradient_mode, volren::GradientMode::on_the_fly);
+  const std::string text = volren::scene_to_json(s);
+  EXPECT_NE(text.find(R"("window": [10, 250.5])"), std::string::npos) << text;
+  EXPECT_NE(text.find(R"("window": "auto")"), std::string::npos) << text;
+  EXPECT_NE(text.find(R"("gradient": "on_the_fly_original")"), std::string::npos) << text;
+  expect_round_trip(s, dir.path());
+
+  const std::string head =
+      R"({"image": {"width": 8, "height": 6}, "volumes": {"v": {"constant": 1, "window": )";
+  const std::string tail = R"(}}, "passes": [{"emission": "v", "absorption": "v"}]})";
+  expect_scene_error(head + "[5, 5]" + tail, "volumes.v.window", "lo < hi");
+  expect_scene_error(head + "[6, 5]" + tail, "volumes.v.window", "lo < hi");
+  expect_scene_error(head + R"("automatic")" + tail, "volumes.v.window", "\"auto\"");
+  expect_scene_error(head + "[1]" + tail, "volumes.v.window", "2");
+  expect_scene_error(head + "{}" + tail, "volumes.v.window", "[lo, hi]");
+  expect_scene_error(head + R"([0, "x"])" + tail, "volumes.v.window[1]", "");
+  expect_scene_error(
+      R"({"image": {"width": 8, "height": 6}, "volumes": {"v": {"constant": 1}},
+          "passes": [{"emission": "v", "absorption": "v", "gradient": "original"}]})",
+      "passes[0].gradient", "on_the_fly_original");
+}
 
 TEST(SceneWriter, WritesTheDocumentedForm) {
   ScratchDir dir;

@@ -47,7 +47,7 @@ TEST(Umbrella, DeclaresTheWholeApi) {
   [[maybe_unused]] auto* const stereo = &volren::render_stereo;  // stereo.hpp
   [[maybe_unused]] const volren::Pass pass{};                    // pass.hpp
   [[maybe_unused]] const volren::Image image{};                  // image.hpp
-  [[maybe_unused]] auto* const volume_ops = &volren::gradient;   // volume_ops.hpp
+  [[maybe_unused]] auto* const volume_ops = &volren::resize;     // volume_ops.hpp
   SUCCEED();
 }
 

@@ -84,7 +84,7 @@ TEST(UniformCells, Uint16ValuesAreNormalizedAsSampled) {
   const std::size_t last = g.occupied.size() - 1;
   ASSERT_EQ(g.occupied[0], core::kOccupiedCell);
   ASSERT_EQ(g.occupied[last], core::kUniformCell);
-  EXPECT_EQ(g.uniform[last], 1000.0f / 65535.0f);
+  EXPECT_EQ(g.uniform[last], 1000.0f);  // stored units (SPEC §1)
 }
 
 TEST(UniformCells, NaNIsNeverUniform) {

@@ -231,16 +231,16 @@ TEST(VolumeAccess, IntegerSamplesAreNormalized) {
   EXPECT_EQ(u8.type(), SampleType::uint8);
   EXPECT_EQ(u8.bytes(), 4u);
   EXPECT_FLOAT_EQ(u8.at(0, 0, 0), 0.0f);
-  EXPECT_FLOAT_EQ(u8.at(1, 0, 0), 0.2f);
-  EXPECT_FLOAT_EQ(u8.at(2, 0, 0), 1.0f);
-  EXPECT_FLOAT_EQ(u8.at(3, 0, 0), 128.0f / 255.0f);
+  EXPECT_FLOAT_EQ(u8.at(1, 0, 0), 51.0f);  // stored units (SPEC §1)
+  EXPECT_FLOAT_EQ(u8.at(2, 0, 0), 255.0f);
+  EXPECT_FLOAT_EQ(u8.at(3, 0, 0), 128.0f);
   const Volume u16 = Volume::from_vector<std::uint16_t>({1, 2, 2}, {0, 13107, 65535, 1000});
   EXPECT_EQ(u16.type(), SampleType::uint16);
   EXPECT_EQ(u16.bytes(), 8u);
   EXPECT_FLOAT_EQ(u16.at(0, 0, 0), 0.0f);
-  EXPECT_FLOAT_EQ(u16.at(0, 1, 0), 0.2f);
-  EXPECT_FLOAT_EQ(u16.at(0, 0, 1), 1.0f);
-  EXPECT_FLOAT_EQ(u16.at(0, 1, 1), 1000.0f / 65535.0f);
+  EXPECT_FLOAT_EQ(u16.at(0, 1, 0), 13107.0f);
+  EXPECT_FLOAT_EQ(u16.at(0, 0, 1), 65535.0f);
+  EXPECT_FLOAT_EQ(u16.at(0, 1, 1), 1000.0f);
   // The raw view keeps the stored integers.
   EXPECT_EQ(u16.view<std::uint16_t>()[1], 13107);
 }
@@ -272,14 +272,14 @@ TEST(VolumeBorrow, ReadsCallerMemoryAndCannotBeEdited) {
   Volume v = Volume::borrow<std::uint8_t>({3, 2, 1}, mem.data(), mem.size());
   EXPECT_TRUE(v.is_borrowed());
   EXPECT_EQ(v.data(), static_cast<const void*>(mem.data()));
-  EXPECT_FLOAT_EQ(v.at(2, 1, 0), 60.0f / 255.0f);
+  EXPECT_FLOAT_EQ(v.at(2, 1, 0), 60.0f);  // stored units (SPEC §1)
   EXPECT_THROW((void)v.edit<std::uint8_t>(), volren::Error);
   // The caller changes its memory and says so.
   const std::uint64_t before = v.version();
   mem[5] = 255;
   v.mark_changed(Box{{2, 1, 0}, {1, 1, 1}});
   EXPECT_NE(v.version(), before);
-  EXPECT_FLOAT_EQ(v.at(2, 1, 0), 1.0f);
+  EXPECT_FLOAT_EQ(v.at(2, 1, 0), 255.0f);
 }
 
 TEST(VolumeClone, NewIdentitySameDataIndependent) {

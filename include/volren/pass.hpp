@@ -2,7 +2,9 @@
 #pragma once
 
 #include <cstddef>
+#include <cstdint>
 #include <optional>
+#include <string>
 #include <vector>
 
 #include "volren/light.hpp"
@@ -76,6 +78,15 @@ struct MaskedFactors {
   Factors factors;
 };
 
+/// How gradients are taken when no precomputed gradient volumes are given (SPEC §5).
+enum class GradientMode : std::uint8_t {
+  on_the_fly,           ///< central differences of E divided by 2h: the gradient in world units
+  on_the_fly_original,  ///< the original toolbox's form: the same differences divided by 2
+};
+const char* to_string(GradientMode mode) noexcept;
+/// Parses "on_the_fly" | "on_the_fly_original"; throws Error naming `argument`.
+GradientMode parse_gradient_mode(const std::string& name, const std::string& argument = "gradient");
+
 /// Parameters (type, default, meaning) are documented once in docs/parameters.md.
 struct Pass {
   std::optional<Volume> emission;              ///< E; defines the box (SPEC §2). Required.
@@ -83,6 +94,8 @@ struct Pass {
   Volume reflection = Volume::constant(1.0f);  ///< Rf
   /// Precomputed gradient: all three or none (none = central differences of E).
   std::optional<Volume> gradient_x, gradient_y, gradient_z;
+  /// Central differences' form when the gradient volumes are not given.
+  GradientMode gradient_mode = GradientMode::on_the_fly;
   /// Illumination table L(alpha, beta, gamma) (SPEC §7); none = no reflected light.
   std::optional<Volume> illumination;
   std::vector<Light> lights;

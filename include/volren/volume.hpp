@@ -75,6 +75,18 @@ struct VoxelStats {
   std::size_t negative = 0;   ///< voxels < 0
 };
 
+/// A volume's window (SPEC §1): its samples become clamp((v - lo) / (hi - lo), 0, 1), applied
+/// at sample time. Window{lo, hi} needs finite lo < hi; Window::automatic() takes lo and hi from
+/// the volume's values (Volume::auto_window).
+struct Window {
+  double lo = 0.0;
+  double hi = 1.0;
+  bool is_automatic = false;
+
+  static Window automatic() { return {0.0, 1.0, true}; }
+  friend bool operator==(const Window&, const Window&) = default;
+};
+
 namespace detail {
 struct VolumeState;
 }
@@ -119,10 +131,26 @@ class Volume {
   /// remembers them (it keeps the last few); nullopt means "assume everything".
   std::optional<Box> changed_since(std::uint64_t version) const;
 
-  /// Normalized value (uint8/255, uint16/65535, float as is) at voxel (i, j, k).
+  /// The stored value at voxel (i, j, k), as a float (every type in its stored units, SPEC §1).
   float at(std::size_t i, std::size_t j, std::size_t k) const;
   /// Value statistics for the current version (cached).
   VoxelStats stats() const;
+
+  /// The window its samples are seen through (SPEC §1), or none (nullopt, the default).
+  /// Setting it changes no data and not the version: backends re-upload nothing. Shared by all
+  /// handles to this volume. Throws Error(invalid_argument, "window") unless lo and hi are finite
+  /// with lo < hi (an automatic window is always accepted).
+  void set_window(std::optional<Window> window);
+  std::optional<Window> window() const;
+  /// The automatic window of the current version (computed once per version, cached): the
+  /// 0.5th and 99.5th percentiles of the finite voxels, lo = s[floor(0.005 (N - 1))] and
+  /// hi = s[ceil(0.995 (N - 1))] of the N finite values sorted ascending. When those are equal,
+  /// the smallest and largest finite values; when all finite values equal v, [v - 1, v] for
+  /// v > 0 (samples 1) and [v, v + 1] otherwise (samples 0); with no finite voxel, [0, 1].
+  Window auto_window() const;
+  /// The window in effect: window() with an automatic one resolved to auto_window(); nullopt
+  /// when the volume has none.
+  std::optional<Window> effective_window() const;
 
   /// A deep, owning copy with a new identity.
   Volume clone() const;

@@ -5,6 +5,7 @@
 // Parameters and rules: docs/parameters.md, "Volume operations".
 #pragma once
 
+#include "volren/math.hpp"
 #include "volren/volume.hpp"
 
 namespace volren {
@@ -33,5 +34,10 @@ struct GradientVolumes {
 /// Throws Error(out_of_host_memory, "volume") when the three results would exceed the host-memory
 /// limit.
 GradientVolumes gradient(const Volume& volume);
+/// The same differences in world units (SPEC §2, §5), as on-the-fly gradients are taken: each
+/// axis divided by a voxel's world length 2 s_a / (s_x n_x) for element size s and dims n, so the
+/// result is the gradient of the volume over the box it is rendered in with `element_size`.
+/// Throws Error(invalid_argument, "element_size") unless each component is finite and > 0.
+GradientVolumes gradient(const Volume& volume, Vec3 element_size);
 
 }  // namespace volren

@@ -156,7 +156,9 @@ void cmd_mem_info(const Call& c) {
 //   rotations (3x3xn), factors, maskFactors (1x3 or nx3), color, opacityThreshold,
 //   elementSize (x y z), lights (N x 6: x y z r g b), emission, absorption, reflection,
 //   gradientX, gradientY, gradientZ, illumination, mask (volume indices, 0 = none),
-//   maskThreshold, allowNonFinite, step (0 = the SPEC §4 default).
+//   maskThreshold, allowNonFinite, step (0 = the SPEC §4 default); optional: gradient
+//   ('on_the_fly' | 'on_the_fly_original', default 'on_the_fly'), windows (1 x K cell, one per
+//   data array: [] for none, [lo hi] or 'auto'; Volume::set_window, SPEC §1).
 void cmd_render(const Call& c) {
   c.outputs(2);
   RendererState& rs = renderer_for(c.at(0, "handle"));
@@ -176,6 +178,29 @@ void cmd_render(const Call& c) {
   for (std::size_t i = 0; i < count; ++i) {
     vols.push_back(
         resolve_volume(ids[i], versions[i], c.prhs[4 + i], "volume " + std::to_string(i + 1)));
+  }
+
+  if (const mxArray* windows = mxGetField(cfg, 0, "windows")) {
+    if (!mxIsCell(windows) || mxGetNumberOfElements(windows) != count) {
+      invalid("cfg.windows", "must be a cell array with one element per data array (" +
+                                 std::to_string(count) + "), got " + class_of(windows));
+    }
+    for (std::size_t i = 0; i < count; ++i) {
+      const mxArray* w = mxGetCell(windows, i);
+      const std::string at = "cfg.windows{" + std::to_string(i + 1) + "}";
+      if (w == nullptr || mxIsEmpty(w)) {
+        vols[i].set_window(std::nullopt);
+      } else if (mxIsChar(w)) {
+        if (text(w, at) != "auto") invalid(at, "must be [], [lo hi] or 'auto'");
+        vols[i].set_window(volren::Window::automatic());
+      } else {
+        const std::vector<double> lohi = finite_values(w, at, 2);
+        if (!(lohi[0] < lohi[1])) invalid(at, "must be [lo hi] with lo < hi");
+        vols[i].set_window(volren::Window{lohi[0], lohi[1]});
+      }
+    }
+  } else {
+    for (volren::Volume& v : vols) v.set_window(std::nullopt);
   }
 
   const int width = positive_int(field(cfg, "width", "cfg"), "ImageResolution(1)");
@@ -211,6 +236,9 @@ void cmd_render(const Call& c) {
   const double step = scalar(field(cfg, "step", "cfg"), "step");
   if (step != 0) pass.step = static_cast<float>(step);
   pass.allow_nonfinite = scalar(field(cfg, "allowNonFinite", "cfg"), "AllowNonFinite") != 0;
+  if (const mxArray* g = mxGetField(cfg, 0, "gradient")) {
+    pass.gradient_mode = volren::parse_gradient_mode(text(g, "cfg.gradient"), "cfg.gradient");
+  }
 
   const mxArray* lights_arg = field(cfg, "lights", "cfg");
   const std::vector<double> lights = doubles(lights_arg, "LightSources");

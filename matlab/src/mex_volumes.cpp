@@ -25,13 +25,19 @@ void cmd_resize(const Call& c) {
   c.plhs[0] = array_from_volume(volren::resize(v, dims_of(c.at(1, "newsize"), "newsize", 1e9)));
 }
 
-// volren_mex('grad', data) -> [gx, gy, gz] single: the derivatives along x, y and z (dims 1, 2,
-// 3) of volren::gradient -- what MATLAB's gradient(F) computes for unit spacing (its outputs
-// 2, 1, 3, because gradient's first output runs along columns).
+// volren_mex('grad', data [, elementSize]) -> [gx, gy, gz] single: the derivatives along x, y
+// and z (dims 1, 2, 3) of volren::gradient. Without elementSize, what MATLAB's gradient(F)
+// computes for unit spacing (its outputs 2, 1, 3, because gradient's first output runs along
+// columns), as the original toolbox's Volume.grad does; with elementSize (x y z), in world
+// units (SPEC §5), as on-the-fly gradients are taken.
 void cmd_grad(const Call& c) {
-  c.inputs(1);
+  c.inputs(2);
   c.outputs(3);
-  const GradientVolumes g = volren::gradient(borrow_array(c.at(0, "data"), "Data"));
+  const volren::Volume data = borrow_array(c.at(0, "data"), "Data");
+  const GradientVolumes g =
+      c.nrhs >= 2
+          ? volren::gradient(data, vec3(finite_values(c.at(1, "elementSize"), "elementSize", 3)))
+          : volren::gradient(data);
   c.plhs[0] = array_from_volume(g.x);
   if (c.nlhs >= 2) c.plhs[1] = array_from_volume(g.y);
   if (c.nlhs >= 3) c.plhs[2] = array_from_volume(g.z);

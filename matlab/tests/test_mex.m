@@ -97,3 +97,56 @@
 %!   assert(e.identifier, 'volren:io');
 %!   assert(~isempty(strfind(e.message, 'file.h5')));
 %! end
+
+%!test  % uint16 arrays render in stored units; cfg.windows maps them (SPEC §1)
+%! h = volren_mex('new', 'cpu');
+%! cfg = struct('width', 6, 'height', 5, 'focalLength', 3, 'distance', 6, 'xOffset', 0, ...
+%!              'stereo', 'anaglyph', 'rotations', eye(3), 'factors', [1 1 1], ...
+%!              'maskFactors', [1 1 1], 'maskThreshold', 0.5, 'color', [1 1 1], ...
+%!              'opacityThreshold', 0.95, 'elementSize', [1 1 1], 'lights', zeros(0, 6), ...
+%!              'allowNonFinite', 0, 'step', 0, 'emission', 1, 'absorption', 1, ...
+%!              'reflection', 0, 'gradientX', 0, 'gradientY', 0, 'gradientZ', 0, ...
+%!              'illumination', 0, 'mask', 0);
+%! warning('off', 'volren:noReflectedLight', 'local');
+%! u = uint16(3000 * ones(4, 4, 4));
+%! half = single(0.5 * ones(4, 4, 4));
+%! stored = single(3000 * ones(4, 4, 4));
+%! iu = volren_mex('newId'); ih = volren_mex('newId'); is = volren_mex('newId');
+%! assert(volren_mex('render', h, cfg, iu, 1, u), volren_mex('render', h, cfg, is, 1, stored), 1e-6);
+%! w = cfg; w.windows = {[1000 5000]};
+%! assert(volren_mex('render', h, w, iu, 1, u), volren_mex('render', h, cfg, ih, 1, half), 1e-6);
+%! w.windows = {'auto'};
+%! volren_mex('render', h, w, iu, 1, u);
+%! for bad = {{[5 1]}, {'none'}, {[1 2 3]}, {}}
+%!   w.windows = bad{1};
+%!   try
+%!     volren_mex('render', h, w, iu, 1, u);
+%!     error('test:noError', 'no error');
+%!   catch e
+%!     assert(e.identifier, 'volren:invalidArgument');
+%!   end
+%! end
+%! g = cfg; g.gradient = 'on_the_fly_original';
+%! volren_mex('render', h, g, iu, 1, u);
+%! g.gradient = 'sideways';
+%! try
+%!   volren_mex('render', h, g, iu, 1, u);
+%!   error('test:noError', 'no error');
+%! catch e
+%!   assert(e.identifier, 'volren:invalidArgument');
+%! end
+%! volren_mex('delete', h);
+
+%!test  % grad: unit spacing by default (the toolbox's Volume.grad), world units with elementSize
+%! [x, y, z] = ndgrid(0:5, 0:3, 0:2);
+%! d = single(2 * x + 3 * y - z);                     % per voxel: 2, 3, -1
+%! [gx, gy, gz] = volren_mex('grad', d);
+%! assert(gx, 2 * ones(size(d), 'single'));
+%! assert(gy, 3 * ones(size(d), 'single'));
+%! assert(gz, -ones(size(d), 'single'));
+%! s = [1 2 0.5];
+%! len = 2 * s / (s(1) * 6);                           % a voxel's world length per axis
+%! [wx, wy, wz] = volren_mex('grad', d, s);
+%! assert(wx, single(2 / len(1)) * ones(size(d), 'single'), 1e-5);
+%! assert(wy, single(3 / len(2)) * ones(size(d), 'single'), 1e-5);
+%! assert(wz, single(-1 / len(3)) * ones(size(d), 'single'), 1e-5);

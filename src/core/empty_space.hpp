@@ -16,6 +16,12 @@
 // closed form (core::composite_uniform_run) instead of sample by sample. This
 // is what keeps a background floor -- space that is not empty but constant --
 // from costing a full shading per sample (docs/conventions.md).
+//
+// Windows (SPEC §1): the grid describes the absorption volume's raw voxels, so a window changes
+// nothing in it; the iterator maps what it reads through the window instead. The window is
+// monotone non-decreasing and maps a raw 0 to clamp(-lo / (hi - lo), 0, 1), so an empty cell
+// stays empty exactly when lo >= 0 (otherwise the iterator treats it as occupied), and a uniform
+// cell of raw value v is a uniform cell of the windowed value window(v).
 #pragma once
 
 #include <cstdint>
@@ -33,7 +39,7 @@ constexpr int kCellVoxels = 4;
 /// cell's code (kEmptyCell, kOccupiedCell, kUniformCell).
 struct OccupancyGrid {
   const std::uint8_t* occupied = nullptr;
-  const float* uniform = nullptr;  ///< per cell: the value of a kUniformCell, normalized as sampled
+  const float* uniform = nullptr;  ///< per cell: a kUniformCell's value as sampled (raw)
   int mx = 0, my = 0, mz = 0;
   Vec3 cells_per_q;  ///< cells per unit of normalized coordinate: n_A / cell voxels per axis
 };
@@ -76,6 +82,8 @@ struct SkipCells {
   OccupancyGrid grid;
   Vec3 box_half;                 ///< b of the pass
   float occupied_until = -1.0f;  ///< samples with t < this lie in a known occupied cell
+  SampleWindow window{};         ///< the absorption volume's window
+  bool skip_empty = true;        ///< false when the window maps a raw 0 to a non-zero sample
   using RunState = std::conditional_t<kUniformRuns, UniformRunState, NoUniformRuns>;
   RunState runs{};
 
@@ -125,7 +133,7 @@ struct SkipCells {
       bool run = false;
       if constexpr (kUniformRuns)
         run = code == kUniformCell && runs.emission != UniformEmission::off;
-      if (code != kEmptyCell && !run) {
+      if ((code != kEmptyCell || !skip_empty) && !run) {
         occupied_until = t_exit;  // no lookup needed for the samples before t_exit
         return k;
       }
@@ -135,9 +143,9 @@ struct SkipCells {
       if constexpr (kUniformRuns) {
         if (run) {
 #if defined(__CUDA_ARCH__)
-          runs.run_a = __ldg(grid.uniform + cell);
+          runs.run_a = apply_window(window, __ldg(grid.uniform + cell));
 #else
-          runs.run_a = grid.uniform[cell];
+          runs.run_a = apply_window(window, grid.uniform[cell]);
 #endif
           runs.run_e = runs.emission == UniformEmission::from_absorption ? runs.run_a
                                                                          : runs.emission_constant;
@@ -157,11 +165,29 @@ struct SkipCells {
 using SkipEmptySpace = SkipCells<false>;
 using SkipWithRuns = SkipCells<true>;
 
+/// Whether the empty cells of a grid are empty under `window` (it maps a raw 0 to 0).
+VOLREN_HD_INLINE bool window_keeps_zero(const SampleWindow& window) {
+  return apply_window(window, 0.0f) == 0.0f;
+}
+
+/// The skipping iterator over `grid` for an absorption volume seen through `window`.
+VOLREN_HD_INLINE SkipEmptySpace skip_empty_space(OccupancyGrid grid, Vec3 box_half,
+                                                 SampleWindow window) {
+  SkipEmptySpace s{grid, box_half};
+  s.window = window;
+  s.skip_empty = window_keeps_zero(window);
+  return s;
+}
+
 /// The iterator with uniform runs for a pass whose runs are `emission`
-/// (UniformEmission::off: cells are only skipped) with E's `constant`.
+/// (UniformEmission::off: cells are only skipped) with E's `constant` (as
+/// sampled, windowed), over an absorption volume seen through `window`.
 VOLREN_HD_INLINE SkipWithRuns skip_with_runs(OccupancyGrid grid, Vec3 box_half,
-                                             UniformEmission emission, float constant) {
+                                             UniformEmission emission, float constant,
+                                             SampleWindow window = {}) {
   SkipWithRuns s{grid, box_half};
+  s.window = window;
+  s.skip_empty = window_keeps_zero(window);
   s.runs.emission = emission;
   s.runs.emission_constant = constant;
   return s;

@@ -61,13 +61,14 @@ VOLREN_HD_INLINE float angle_between(Vec3 a, Vec3 b) {
 }
 
 /// Gradient of the unscaled emission volume at world point p (SPEC §5):
-/// central differences at p +- h_axis along the world axes. In box
-/// coordinates that is q +- P.grad_dq (h / 2b), so the sampler can share the
-/// work of the six fetches (emission_differences).
+/// central differences at p +- h_axis along the world axes, divided by 2h
+/// (world units) or, in the original toolbox's form, by 2 (P.grad_scale). In
+/// box coordinates the offsets are q +- P.grad_dq (h / 2b), so the sampler can
+/// share the work of the six fetches (emission_differences).
 template <class Sampler>
 VOLREN_HD_INLINE Vec3 gradient_at(const PassParams& P, const Sampler& S, Vec3 q) {
   if (P.precomputed_gradient) return S.sample_gradient(q);
-  return 0.5f * S.emission_differences(q, P.grad_dq);
+  return hadamard(P.grad_scale, S.emission_differences(q, P.grad_dq));
 }
 
 /// Reflected light sum_l r * I_l * K_l * C at one sample, before the factor r

@@ -13,6 +13,20 @@
 
 namespace volren::core {
 
+/// A volume's window (SPEC §1) as the samplers apply it after the trilinear fetch:
+/// clamp((v - lo) * inv_width, 0, 1) when `on`. NaN stays NaN.
+struct SampleWindow {
+  float lo = 0.0f;
+  float inv_width = 1.0f;  ///< 1 / (hi - lo)
+  bool on = false;
+};
+
+VOLREN_HD_INLINE float apply_window(const SampleWindow& w, float v) {
+  if (!w.on) return v;
+  const float x = (v - w.lo) * w.inv_width;
+  return x < 0.0f ? 0.0f : (x > 1.0f ? 1.0f : x);
+}
+
 /// SPEC §3 camera, reduced to what ray generation needs.
 struct CameraParams {
   Vec3 x_axis;      ///< x^ (column 0 of R)
@@ -48,6 +62,9 @@ struct PassParams {
   Vec3 box_half;       ///< b: the box is [-b, +b] (SPEC §2)
   Vec3 grad_offset;    ///< h = (1/nx, 1/ny, 1/nz) of E, world units (SPEC §5)
   Vec3 grad_dq;        ///< h / (2b): the same offsets in box coordinates
+  /// What the central differences are multiplied by: 1 / (2h) per axis, the gradient in world
+  /// units (SPEC §5), or 1/2 on every axis for the original toolbox's form.
+  Vec3 grad_scale;
   Vec3 color;          ///< material colour C
   float step;          ///< Delta, world units (SPEC §4)
   float tau;           ///< opacity threshold
@@ -64,6 +81,7 @@ struct PassParams {
 static_assert(std::is_trivially_copyable_v<CameraParams>);
 static_assert(std::is_trivially_copyable_v<PassParams>);
 static_assert(std::is_trivially_copyable_v<MaskParams>);
+static_assert(std::is_trivially_copyable_v<SampleWindow>);
 
 /// Premultiplied RGBA accumulator.
 struct Rgba {

@@ -27,6 +27,7 @@ struct VolumeView {
   int nx = 1;
   int ny = 1;
   int nz = 1;
+  SampleWindow window{};  ///< applied to every sample (SPEC §1)
 };
 
 /// Cell coordinates along one axis: lower/upper neighbour (clamped) and weight.
@@ -105,17 +106,22 @@ VOLREN_HD_INLINE Cells cells_of(Vec3 q, int nx, int ny, int nz) {
 }
 #endif
 
+/// A voxel as sampled: every type in its stored units (SPEC §1), so a uint16
+/// 4000 samples as 4000.
 template <class T>
-VOLREN_HD_INLINE float normalized_sample(T v);
-template <>
-VOLREN_HD_INLINE float normalized_sample<float>(float v) { return v; }
-template <>
-VOLREN_HD_INLINE float normalized_sample<std::uint16_t>(std::uint16_t v) {
-  return static_cast<float>(v) * (1.0f / 65535.0f);
+VOLREN_HD_INLINE float stored_sample(T v) {
+  return static_cast<float>(v);
 }
-template <>
-VOLREN_HD_INLINE float normalized_sample<std::uint8_t>(std::uint8_t v) {
-  return static_cast<float>(v) * (1.0f / 255.0f);
+
+/// What a normalized-integer read (v / max, as CUDA's normalized-float texture
+/// mode returns it) is multiplied by to give the stored value back; 1 for float.
+VOLREN_HD_INLINE float normalized_read_scale(SampleType type) {
+  switch (type) {
+    case SampleType::uint16: return 65535.0f;
+    case SampleType::uint8: return 255.0f;
+    case SampleType::float32:
+    default: return 1.0f;
+  }
 }
 
 VOLREN_HD_INLINE float lerp(float a, float b, float w) { return a + w * (b - a); }
@@ -128,14 +134,14 @@ VOLREN_HD_INLINE float trilinear_scalar(const T* d, int nx, int ny, AxisCell cx,
   const long long sz = static_cast<long long>(nx) * ny;
   const long long y0 = cy.i0 * sy, y1 = cy.i1 * sy, z0 = cz.i0 * sz, z1 = cz.i1 * sz;
   const long long x0 = cx.i0 * sx, x1 = cx.i1 * sx;
-  const float v000 = normalized_sample<T>(d[x0 + y0 + z0]);
-  const float v100 = normalized_sample<T>(d[x1 + y0 + z0]);
-  const float v010 = normalized_sample<T>(d[x0 + y1 + z0]);
-  const float v110 = normalized_sample<T>(d[x1 + y1 + z0]);
-  const float v001 = normalized_sample<T>(d[x0 + y0 + z1]);
-  const float v101 = normalized_sample<T>(d[x1 + y0 + z1]);
-  const float v011 = normalized_sample<T>(d[x0 + y1 + z1]);
-  const float v111 = normalized_sample<T>(d[x1 + y1 + z1]);
+  const float v000 = stored_sample<T>(d[x0 + y0 + z0]);
+  const float v100 = stored_sample<T>(d[x1 + y0 + z0]);
+  const float v010 = stored_sample<T>(d[x0 + y1 + z0]);
+  const float v110 = stored_sample<T>(d[x1 + y1 + z0]);
+  const float v001 = stored_sample<T>(d[x0 + y0 + z1]);
+  const float v101 = stored_sample<T>(d[x1 + y0 + z1]);
+  const float v011 = stored_sample<T>(d[x0 + y1 + z1]);
+  const float v111 = stored_sample<T>(d[x1 + y1 + z1]);
   const float c00 = lerp(v000, v100, cx.w);
   const float c10 = lerp(v010, v110, cx.w);
   const float c01 = lerp(v001, v101, cx.w);
@@ -177,13 +183,13 @@ inline float trilinear_typed<float>(const float* d, int nx, int ny, AxisCell cx,
 }
 #endif
 
-/// Sample `v` at normalized coordinates q with clamp-to-edge.
-VOLREN_HD_INLINE float sample_trilinear(const VolumeView& v, Vec3 q) {
+/// Sample `v` at normalized coordinates q with clamp-to-edge, before its window.
+VOLREN_HD_INLINE float sample_unwindowed(const VolumeView& v, Vec3 q) {
   if (v.nx == 1 && v.ny == 1 && v.nz == 1) {
     switch (v.type) {
       case SampleType::float32: return static_cast<const float*>(v.data)[0];
-      case SampleType::uint16: return normalized_sample(static_cast<const std::uint16_t*>(v.data)[0]);
-      case SampleType::uint8: return normalized_sample(static_cast<const std::uint8_t*>(v.data)[0]);
+      case SampleType::uint16: return stored_sample(static_cast<const std::uint16_t*>(v.data)[0]);
+      case SampleType::uint8: return stored_sample(static_cast<const std::uint8_t*>(v.data)[0]);
     }
   }
   const Cells c = cells_of(q, v.nx, v.ny, v.nz);
@@ -198,6 +204,11 @@ VOLREN_HD_INLINE float sample_trilinear(const VolumeView& v, Vec3 q) {
   }
 }
 
+/// Sample `v` at normalized coordinates q with clamp-to-edge, through its window (SPEC §1, §2).
+VOLREN_HD_INLINE float sample_trilinear(const VolumeView& v, Vec3 q) {
+  return apply_window(v.window, sample_unwindowed(v, q));
+}
+
 /// A view whose sample type is known at compile time (the hot emission role).
 template <class T>
 struct TypedView {
@@ -205,12 +216,13 @@ struct TypedView {
   int nx = 1;
   int ny = 1;
   int nz = 1;
+  SampleWindow window{};
 };
 
 template <class T>
 VOLREN_HD_INLINE float sample_trilinear(const TypedView<T>& v, Vec3 q) {
   const Cells c = cells_of(q, v.nx, v.ny, v.nz);
-  return trilinear_typed(v.data, v.nx, v.ny, c.x, c.y, c.z);
+  return apply_window(v.window, trilinear_typed(v.data, v.nx, v.ny, c.x, c.y, c.z));
 }
 
 /// The integrator's sampler interface implemented over VolumeViews. The
@@ -236,7 +248,7 @@ struct SoftwareSamplerT {
     const Cells p = cells_of(q + dq, v.nx, v.ny, v.nz);
     const Cells m = cells_of(q - dq, v.nx, v.ny, v.nz);
     auto at = [&v](AxisCell x, AxisCell y, AxisCell z) {
-      return trilinear_typed(v.data, v.nx, v.ny, x, y, z);
+      return apply_window(v.window, trilinear_typed(v.data, v.nx, v.ny, x, y, z));
     };
     return {at(p.x, c.y, c.z) - at(m.x, c.y, c.z), at(c.x, p.y, c.z) - at(c.x, m.y, c.z),
             at(c.x, c.y, p.z) - at(c.x, c.y, m.z)};

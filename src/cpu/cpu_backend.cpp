@@ -66,14 +66,19 @@ bool cpu_has_x86_64_v3() {
 
 core::VolumeView view_of(const Volume& v) {
   const Dims d = v.dims();
-  return {v.data(), v.type(), static_cast<int>(d.x), static_cast<int>(d.y), static_cast<int>(d.z)};
+  return {v.data(),
+          v.type(),
+          static_cast<int>(d.x),
+          static_cast<int>(d.y),
+          static_cast<int>(d.z),
+          sample_window_of(v)};
 }
 
 template <class TE>
 core::SoftwareSamplerT<TE> make_sampler(const Pass& pass) {
   core::SoftwareSamplerT<TE> s;
   const core::VolumeView e = view_of(*pass.emission);
-  s.emission = {static_cast<const TE*>(e.data), e.nx, e.ny, e.nz};
+  s.emission = {static_cast<const TE*>(e.data), e.nx, e.ny, e.nz, e.window};
   s.absorption = view_of(*pass.absorption);
   s.absorption_is_emission = pass.absorption->same_as(*pass.emission);
   s.reflection = view_of(pass.reflection);
@@ -113,7 +118,7 @@ class CpuBackend final : public BackendImpl {
                                          : core::UniformRuns{};
       const core::SkipWithRuns iterator =
           core::skip_with_runs(occupancy.view(), params.box_half, runs.emission,
-                               runs.emission_constant);
+                               runs.emission_constant, sample_window_of(*pp.pass->absorption));
       switch (pp.pass->emission->type()) {
         case SampleType::float32:
           render_pass(scene, params, make_sampler<float>(*pp.pass), iterator, out);

@@ -405,6 +405,7 @@ class CudaBackend final : public detail::BackendImpl {
       const Volume& absorption = *p.pass->absorption;
       const auto occ = occupancy_.find(absorption.id());
       const bool skip = skip_empty_space_ && !absorption.is_constant() && occ != occupancy_.end();
+      const core::SampleWindow absorption_window = detail::sample_window_of(absorption);
       const core::UniformRuns runs =
           skip && uniform_runs_
               ? core::uniform_runs_for(*p.pass, params, DeviceOccupancy::kCellVoxels)
@@ -437,10 +438,11 @@ class CudaBackend final : public detail::BackendImpl {
       if (!skip) {
         launch(core::AllSamples{}, grid_all_);
       } else if (runs.emission != core::UniformEmission::off) {
-        launch(core::skip_with_runs(grid, params.box_half, runs.emission, runs.emission_constant),
+        launch(core::skip_with_runs(grid, params.box_half, runs.emission, runs.emission_constant,
+                                    absorption_window),
                grid_runs_);
       } else {
-        launch(core::SkipEmptySpace{grid, params.box_half}, grid_skip_);
+        launch(core::skip_empty_space(grid, params.box_half, absorption_window), grid_skip_);
       }
     }
     VOLREN_CUDA_CHECK(cudaEventRecord(events_[2], stream_));
@@ -555,11 +557,13 @@ class CudaBackend final : public detail::BackendImpl {
 
   TextureRole role(const Volume& v) const {
     TextureRole r;
+    r.window = detail::sample_window_of(v);
     if (v.is_constant()) {
-      r.value = v.at(0, 0, 0);
+      r.value = core::apply_window(r.window, v.at(0, 0, 0));
       r.is_constant = true;
     } else {
       r.texture = cache_->texture(v.id());
+      r.scale = core::normalized_read_scale(v.type());
       r.is_constant = false;
     }
     return r;

@@ -153,7 +153,8 @@ DeviceVolume::DeviceVolume(Dims dims, SampleType type) {
   cudaTextureDesc tex{};
   for (auto& mode : tex.addressMode) mode = cudaAddressModeClamp;
   tex.filterMode = cudaFilterModeLinear;
-  // Integer samples stay 1 or 2 bytes on the device and read as v/255, v/65535.
+  // Integer samples stay 1 or 2 bytes on the device and read as v/255, v/65535; the sampler
+  // multiplies the read back by the type's maximum (TextureRole::scale).
   tex.readMode =
       type == SampleType::float32 ? cudaReadModeElementType : cudaReadModeNormalizedFloat;
   tex.normalizedCoords = 1;

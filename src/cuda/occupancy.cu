@@ -14,11 +14,13 @@ namespace {
 constexpr int kCell = DeviceOccupancy::kCellVoxels;
 constexpr int kSub = kCell / core::kDilation;
 
-/// Voxel (i, j, k) of the volume as sampled, through a point-filtered texture.
+/// Voxel (i, j, k) of the volume as sampled (stored units), through a point-filtered texture
+/// whose integer reads are normalized and multiplied back by `scale` (the type's maximum).
 struct TextureVoxels {
   cudaTextureObject_t texture;
+  float scale;
   __device__ float operator()(int i, int j, int k) const {
-    return tex3D<float>(texture, i + 0.5f, j + 0.5f, k + 0.5f);
+    return scale * tex3D<float>(texture, i + 0.5f, j + 0.5f, k + 0.5f);
   }
 };
 
@@ -40,7 +42,7 @@ __global__ void mark_sub_cells(cudaTextureObject_t voxels, int nx, int ny, int n
   const int z = static_cast<int>(blockIdx.z);
   if (x >= sx || y >= sy || z >= sz) return;
   sub[x + static_cast<std::size_t>(sx) * (y + static_cast<std::size_t>(sy) * z)] =
-      core::sub_cell_occupied(TextureVoxels{voxels}, x, y, z, nx, ny, nz);
+      core::sub_cell_occupied(TextureVoxels{voxels, 1.0f}, x, y, z, nx, ny, nz);
 }
 
 /// One thread per cell: core::cell_occupied, the dilation.
@@ -57,12 +59,12 @@ __global__ void dilate_cells(const std::uint8_t* sub, int sx, int sy, int sz, in
 }
 
 /// One block per cell, one lane of core::block_matches_first per thread: core::constant_cell.
-__global__ void constant_cells(cudaTextureObject_t voxels, int nx, int ny, int nz, int mx, int my,
-                               std::uint8_t* constant, float* value) {
+__global__ void constant_cells(cudaTextureObject_t voxels, float scale, int nx, int ny, int nz,
+                               int mx, int my, std::uint8_t* constant, float* value) {
   const int cell = static_cast<int>(blockIdx.x);
   const int cx = cell % mx, cy = (cell / mx) % my, cz = cell / (mx * my);
   const core::VoxelBlock b = core::voxel_block(cx, cy, cz, kCell, nx, ny, nz);
-  const TextureVoxels voxel{voxels};
+  const TextureVoxels voxel{voxels, scale};
   const bool lane_matches = core::block_matches_first(voxel, b, static_cast<int>(threadIdx.x),
                                                       static_cast<int>(blockDim.x));
   const bool matches = __syncthreads_and(lane_matches) != 0;
@@ -144,6 +146,7 @@ void DeviceOccupancy::build(std::uint64_t id, std::uint64_t version, cudaArray_t
     unsigned flags = 0;
     VOLREN_CUDA_CHECK(cudaArrayGetInfo(&fmt, &extent, &flags, array));
     if (fmt.f == cudaChannelFormatKindFloat) tex.readMode = cudaReadModeElementType;
+    point_scale_ = fmt.f == cudaChannelFormatKindFloat ? 1.0f : (fmt.x == 8 ? 255.0f : 65535.0f);
     VOLREN_CUDA_CHECK(cudaCreateTextureObject(&point_texture_, &res, &tex, nullptr));
     source_ = array;
   }
@@ -159,8 +162,8 @@ void DeviceOccupancy::build(std::uint64_t id, std::uint64_t version, cudaArray_t
   VOLREN_CUDA_CHECK_LAUNCH("dilate_cells");
   if (uniform_) {
     constant_cells<<<static_cast<unsigned int>(cell_bytes_), 128, 0, stream>>>(
-        point_texture_, static_cast<int>(n.x), static_cast<int>(n.y), static_cast<int>(n.z), mx_,
-        my_, constant_, value_);
+        point_texture_, point_scale_, static_cast<int>(n.x), static_cast<int>(n.y),
+        static_cast<int>(n.z), mx_, my_, constant_, value_);
     VOLREN_CUDA_CHECK_LAUNCH("constant_cells");
     mark_uniform_cells<<<cell_grid, block, 0, stream>>>(constant_, value_, mx_, my_, mz_, cells_,
                                                         uniform_);

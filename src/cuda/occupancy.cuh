@@ -51,6 +51,7 @@ class DeviceOccupancy {
   std::uint64_t version_ = 0;
   cudaArray_t source_ = nullptr;
   cudaTextureObject_t point_texture_ = 0;  ///< exact voxel reads of source_
+  float point_scale_ = 1.0f;               ///< normalized integer reads -> stored units
   Dims dims_{0, 0, 0};
   int mx_ = 0, my_ = 0, mz_ = 0;
   std::uint8_t* cells_ = nullptr;

@@ -5,8 +5,9 @@
 // clamp addressing, which is exactly the cell-centred trilinear sampling of
 // SPEC §2 (with the hardware's 8-bit fixed-point filter weights). uint8/uint16
 // volumes are read with cudaReadModeNormalizedFloat, so they stay 1 or 2 bytes
-// per voxel on the device and still sample as value/255 or value/65535. A 1x1x1
-// volume samples to one value everywhere and is held here as that value.
+// per voxel on the device; the normalized read is multiplied back by the type's
+// maximum (`scale`), so every type samples in its stored units (SPEC §1). A
+// 1x1x1 volume samples to one value everywhere and is held here as that value.
 #pragma once
 
 #include <cuda_runtime.h>
@@ -19,10 +20,13 @@ namespace volren::cuda {
 struct TextureRole {
   cudaTextureObject_t texture = 0;
   float value = 0.0f;  ///< the sample everywhere when is_constant
+  float scale = 1.0f;  ///< normalized integer read -> stored units (core::normalized_read_scale)
   bool is_constant = true;
+  core::SampleWindow window{};  ///< the volume's window (SPEC §1); `value` is already windowed
 
   __device__ __forceinline__ float fetch(Vec3 q) const {
-    return is_constant ? value : tex3D<float>(texture, q.x, q.y, q.z);
+    return is_constant ? value
+                       : core::apply_window(window, scale * tex3D<float>(texture, q.x, q.y, q.z));
   }
 };
 

@@ -138,9 +138,41 @@ class VolumeBuilder {
  public:
   explicit VolumeBuilder(fs::path base_dir) : base_dir_(std::move(base_dir)) {}
 
-  Volume build(const std::string& name, const json& j) {
+  /// The volume of entry `name`, seen through its "window" when the entry gives one (SPEC §1).
+  Volume build(const std::string& name, const json& entry) {
     const std::string path = member("volumes", name);
-    object_at(j, path);
+    object_at(entry, path);
+    const json* window = find(entry, "window");
+    if (window == nullptr) return build_source(name, path, entry);
+    const std::optional<Window> w = parse_window(*window, member(path, "window"));
+    json j = entry;
+    j.erase("window");
+    Volume v = build_source(name, path, j);
+    // Phantom channels are shared between entries naming the same phantom: a window belongs to
+    // this entry's volume only.
+    if (j.contains("phantom")) v = at_path(path, [&] { return v.clone(); });
+    v.set_window(w);
+    return v;
+  }
+
+  /// "window": [lo, hi] (finite, lo < hi) or "auto".
+  static std::optional<Window> parse_window(const json& j, const std::string& at) {
+    if (j.is_string()) {
+      if (j.get<std::string>() != "auto") {
+        fail(at, "must be [lo, hi] or \"auto\", got " + echo(j));
+      }
+      return Window::automatic();
+    }
+    if (!j.is_array()) fail(at, "expected [lo, hi] or \"auto\", " + got(j));
+    array_at(j, at, 2);
+    const double lo = number(j[0], element(at, 0));
+    const double hi = number(j[1], element(at, 1));
+    if (!(lo < hi)) fail(at, "must have lo < hi, got " + echo(j));
+    return Window{lo, hi};
+  }
+
+ private:
+  Volume build_source(const std::string& name, const std::string& path, const json& j) {
     static constexpr std::string_view kinds[] = {
         "raw", "constant", "henyey_greenstein", "phantom", "hdf5", "tiff", "nrrd", "nifti"};
     std::string_view kind;
@@ -175,6 +207,7 @@ class VolumeBuilder {
     return phantom(name, path, j);
   }
 
+ public:
   std::map<std::string, VolumeSource> take_sources() { return std::move(sources_); }
 
  private:
@@ -345,9 +378,14 @@ Pass parse_pass(const json& j, const std::string& path,
   if (const json* v = find(j, "gradient")) {
     const std::string at = member(path, "gradient");
     if (v->is_string()) {
-      if (v->get<std::string>() != "on_the_fly") {
-        fail(at, "must be \"on_the_fly\" or {\"x\": id, \"y\": id, \"z\": id}, got " + echo(*v));
+      const std::string mode = v->get<std::string>();
+      if (mode != "on_the_fly" && mode != "on_the_fly_original") {
+        fail(at,
+             "must be \"on_the_fly\", \"on_the_fly_original\" or {\"x\": id, \"y\": id, \"z\": "
+             "id}, got " +
+                 echo(*v));
       }
+      pass.gradient_mode = parse_gradient_mode(mode, at);
     } else if (v->is_object()) {
       check_keys(*v, at, {"x", "y", "z"});
       for (const char* axis : {"x", "y", "z"}) {
@@ -360,7 +398,8 @@ Pass parse_pass(const json& j, const std::string& path,
       pass.gradient_y = volume_ref((*v)["y"], member(at, "y"), volumes);
       pass.gradient_z = volume_ref((*v)["z"], member(at, "z"), volumes);
     } else {
-      fail(at, "expected \"on_the_fly\" or an object {x, y, z}, " + got(*v));
+      fail(at,
+           "expected \"on_the_fly\", \"on_the_fly_original\" or an object {x, y, z}, " + got(*v));
     }
   }
   if (const json* v = find(j, "step")) pass.step = positive_float(*v, member(path, "step"));

@@ -366,6 +366,16 @@ class Writer {
           }
         },
         it->second);
+    if (const std::optional<Window> w = volume.window()) {
+      if (w->is_automatic) {
+        o.add("window", str("auto", member(path, "window")));
+      } else {
+        Value a = Value::array();
+        a.push(num(w->lo, element(member(path, "window"), 0)));
+        a.push(num(w->hi, element(member(path, "window"), 1)));
+        o.add("window", std::move(a));
+      }
+    }
     return o;
   }
 
@@ -459,7 +469,7 @@ class Writer {
     } else if (p.gradient_x || p.gradient_y || p.gradient_z) {
       fail(gradient, "has some of gradient_x, gradient_y, gradient_z; give all three or none");
     } else {
-      o.add("gradient", Value::scalar("\"on_the_fly\""));
+      o.add("gradient", Value::scalar(std::string("\"") + to_string(p.gradient_mode) + "\""));
     }
     if (p.step) o.add("step", num(*p.step, member(path, "step")));
     if (own_lights && !p.lights.empty()) o.add("lights", lights(p.lights, member(path, "lights")));

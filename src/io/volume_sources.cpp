@@ -146,7 +146,7 @@ Vec3 usable_spacing(const fs::path& file, const std::string& source, double x, d
 std::string conversion_warning(const fs::path& file, const std::string& what,
                                const std::string& stored_type) {
   return file.string() + ": " + what + " has " + stored_type +
-         " samples; converted to float32 (values kept as numbers, not normalized to [0, 1])";
+         " samples; converted to float32 (values kept as numbers)";
 }
 
 void throw_format_unavailable(const fs::path& file, const char* format, const char* package) {

@@ -1,13 +1,26 @@
-// Mask expressions: thresholded volumes combined by union, intersection, difference.
+// Mask expressions: thresholded volumes combined by union, intersection, difference; the names
+// of the gradient modes (the rest of pass.hpp that is not plain data).
 #include <cmath>
 #include <string>
 #include <utility>
 #include <vector>
 
+#include "model/echo.hpp"
 #include "volren/error.hpp"
 #include "volren/pass.hpp"
 
 namespace volren {
+
+const char* to_string(GradientMode mode) noexcept {
+  return mode == GradientMode::on_the_fly_original ? "on_the_fly_original" : "on_the_fly";
+}
+
+GradientMode parse_gradient_mode(const std::string& name, const std::string& argument) {
+  if (name == "on_the_fly") return GradientMode::on_the_fly;
+  if (name == "on_the_fly_original") return GradientMode::on_the_fly_original;
+  throw Error(ErrorCategory::invalid_argument, argument,
+              "must be \"on_the_fly\" or \"on_the_fly_original\", got " + detail::quoted(name));
+}
 
 Mask Mask::threshold(Volume volume, float threshold) {
   if (!std::isfinite(threshold)) {

@@ -1,16 +1,20 @@
-// Volume handles: storage, identity/version, change records and value statistics.
+// Volume handles: storage, identity/version, change records, value statistics and windows.
 #include "volren/volume.hpp"
 
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <deque>
 #include <limits>
 #include <mutex>
+#include <optional>
+#include <span>
 #include <string>
 #include <thread>
 #include <type_traits>
+#include <vector>
 
 #include "model/echo.hpp"
 #include "volren/error.hpp"
@@ -100,6 +104,9 @@ struct VolumeState {
   std::deque<ChangeRecord> log;
   mutable std::uint64_t stats_version = 0;
   mutable VoxelStats stats;
+  std::optional<Window> window;  ///< guarded by mutex
+  mutable std::uint64_t auto_window_version = 0;
+  mutable Window auto_window;
 
   const void* data() const { return borrowed ? borrowed : owned; }
 
@@ -263,8 +270,10 @@ float Volume::at(std::size_t i, std::size_t j, std::size_t k) const {
   const void* p = state_->data();
   switch (state_->type) {
     case SampleType::float32: return static_cast<const float*>(p)[idx];
-    case SampleType::uint16: return static_cast<const std::uint16_t*>(p)[idx] / 65535.0f;
-    case SampleType::uint8: return static_cast<const std::uint8_t*>(p)[idx] / 255.0f;
+    case SampleType::uint16:
+      return static_cast<const std::uint16_t*>(p)[idx];
+    case SampleType::uint8:
+      return static_cast<const std::uint8_t*>(p)[idx];
   }
   return 0.0f;
 }
@@ -337,9 +346,121 @@ VoxelStats Volume::stats() const {
   return st;
 }
 
+namespace {
+
+/// SPEC §1 "auto" window of a volume's values (Volume::auto_window states the rule).
+Window window_from_sorted_ranks(std::size_t n, double at_lo, double at_hi, double min, double max) {
+  if (n == 0) return {0.0, 1.0, false};
+  double lo = at_lo, hi = at_hi;
+  if (!(lo < hi)) {
+    lo = min;
+    hi = max;
+  }
+  if (!(lo < hi)) return lo > 0.0 ? Window{lo - 1.0, lo, false} : Window{lo, lo + 1.0, false};
+  return {lo, hi, false};
+}
+
+std::string window_number(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.9g", v);
+  return buf;
+}
+
+/// The ranks of the two percentiles among n sorted values.
+std::size_t rank_lo(std::size_t n) { return 5 * (n - 1) / 1000; }
+std::size_t rank_hi(std::size_t n) { return (995 * (n - 1) + 999) / 1000; }
+
+/// Integer samples: a histogram gives the ranks exactly.
+template <class T>
+Window integer_auto_window(std::span<const T> values) {
+  std::vector<std::size_t> histogram(std::size_t(std::numeric_limits<T>::max()) + 1, 0);
+  for (const T v : values) ++histogram[v];
+  const std::size_t n = values.size();
+  if (n == 0) return {0.0, 1.0, false};
+  const auto value_at_rank = [&](std::size_t rank) {
+    std::size_t seen = 0;
+    for (std::size_t v = 0; v < histogram.size(); ++v) {
+      seen += histogram[v];
+      if (seen > rank) return static_cast<double>(v);
+    }
+    return static_cast<double>(histogram.size() - 1);
+  };
+  return window_from_sorted_ranks(n, value_at_rank(rank_lo(n)), value_at_rank(rank_hi(n)),
+                                  value_at_rank(0), value_at_rank(n - 1));
+}
+
+Window float_auto_window(std::span<const float> values) {
+  std::size_t finite = 0;
+  for (const float v : values) finite += std::isfinite(v) ? 1 : 0;
+  if (finite == 0) return {0.0, 1.0, false};
+  check_host_allocation(finite * sizeof(float), "volume");
+  std::vector<float> s;
+  s.reserve(finite);
+  for (const float v : values) {
+    if (std::isfinite(v)) s.push_back(v);
+  }
+  const std::size_t n = s.size();
+  const auto [mn, mx] = std::minmax_element(s.begin(), s.end());
+  const double min = *mn, max = *mx;
+  std::nth_element(s.begin(), s.begin() + rank_lo(n), s.end());
+  const double at_lo = s[rank_lo(n)];
+  std::nth_element(s.begin(), s.begin() + rank_hi(n), s.end());
+  const double at_hi = s[rank_hi(n)];
+  return window_from_sorted_ranks(n, at_lo, at_hi, min, max);
+}
+
+}  // namespace
+
+void Volume::set_window(std::optional<Window> window) {
+  if (window && !window->is_automatic &&
+      !(std::isfinite(window->lo) && std::isfinite(window->hi) && window->lo < window->hi)) {
+    throw Error(ErrorCategory::invalid_argument, "window",
+                "must be [lo, hi] with finite lo < hi, got [" + window_number(window->lo) + ", " +
+                    window_number(window->hi) + "]");
+  }
+  std::lock_guard lock(state_->mutex);
+  state_->window = window;
+}
+
+std::optional<Window> Volume::window() const {
+  std::lock_guard lock(state_->mutex);
+  return state_->window;
+}
+
+Window Volume::auto_window() const {
+  {
+    std::lock_guard lock(state_->mutex);
+    if (state_->auto_window_version == state_->version.load()) return state_->auto_window;
+  }
+  const std::uint64_t v = version();
+  Window w;
+  switch (state_->type) {
+    case SampleType::uint8:
+      w = integer_auto_window(view<std::uint8_t>());
+      break;
+    case SampleType::uint16:
+      w = integer_auto_window(view<std::uint16_t>());
+      break;
+    case SampleType::float32:
+      w = float_auto_window(view<float>());
+      break;
+  }
+  std::lock_guard lock(state_->mutex);
+  state_->auto_window = w;
+  state_->auto_window_version = v;
+  return w;
+}
+
+std::optional<Window> Volume::effective_window() const {
+  const std::optional<Window> w = window();
+  if (w && w->is_automatic) return auto_window();
+  return w;
+}
+
 Volume Volume::clone() const {
   check_host_allocation(bytes(), "volume");
   auto s = make_state(state_->dims, state_->type);
+  s->window = window();
   auto copy = [&]<class T>(const T*) {
     const T* src = static_cast<const T*>(state_->data());
     s->adopt(std::vector<T>(src, src + state_->count));

@@ -109,7 +109,7 @@ Volume volume_of(const Dims& dims, const std::vector<double>& v) {
 }
 
 template <class T>
-GradientVolumes gradient_of(const Volume& volume) {
+GradientVolumes gradient_of(const Volume& volume, const double (&per_unit)[3]) {
   const Dims n = volume.dims();
   const std::span<const T> f = volume.view<T>();
   std::vector<float> g[3];
@@ -130,7 +130,7 @@ GradientVolumes gradient_of(const Volume& volume) {
         for (std::size_t k = 0; k < inner; ++k) {
           const double a = static_cast<double>(f[base + lo * inner + k]);
           const double b = static_cast<double>(f[base + hi * inner + k]);
-          out[base + p * inner + k] = static_cast<float>((b - a) / h);
+          out[base + p * inner + k] = static_cast<float>((b - a) / h * per_unit[axis]);
         }
       }
     }
@@ -185,17 +185,41 @@ Volume resize(const Volume& volume, Dims dims) {
   return volume_of<float>(dims, v);
 }
 
-GradientVolumes gradient(const Volume& volume) {
+namespace {
+
+GradientVolumes gradient_per_unit(const Volume& volume, const double (&per_unit)[3]) {
   check_host_allocation(volume.voxel_count(), 3 * sizeof(float), "volume");
   switch (volume.type()) {
     case SampleType::uint16:
-      return gradient_of<std::uint16_t>(volume);
+      return gradient_of<std::uint16_t>(volume, per_unit);
     case SampleType::uint8:
-      return gradient_of<std::uint8_t>(volume);
+      return gradient_of<std::uint8_t>(volume, per_unit);
     case SampleType::float32:
       break;
   }
-  return gradient_of<float>(volume);
+  return gradient_of<float>(volume, per_unit);
+}
+
+}  // namespace
+
+GradientVolumes gradient(const Volume& volume) {
+  const double per_voxel[3] = {1.0, 1.0, 1.0};
+  return gradient_per_unit(volume, per_voxel);
+}
+
+GradientVolumes gradient(const Volume& volume, Vec3 element_size) {
+  const Vec3& s = element_size;
+  if (!(std::isfinite(s.x) && std::isfinite(s.y) && std::isfinite(s.z) && s.x > 0.0f &&
+        s.y > 0.0f && s.z > 0.0f)) {
+    throw Error(ErrorCategory::invalid_argument, "element_size",
+                "each of x, y, z must be finite and > 0");
+  }
+  // SPEC §2: the box spans 2b with b = (1, sy*ny/(sx*nx), sz*nz/(sx*nx)), so a voxel is
+  // 2 s_a / (s_x n_x) world units long along axis a; per world unit is per voxel over that.
+  const Dims n = volume.dims();
+  const double sx_nx = static_cast<double>(s.x) * static_cast<double>(n.x);
+  const double per_world[3] = {sx_nx / (2.0 * s.x), sx_nx / (2.0 * s.y), sx_nx / (2.0 * s.z)};
+  return gradient_per_unit(volume, per_world);
 }
 
 }  // namespace volren

@@ -17,6 +17,9 @@
 
 namespace volren::detail {
 
+/// A volume's window as the samplers apply it (Volume::effective_window; off when it has none).
+core::SampleWindow sample_window_of(const Volume& volume);
+
 /// One validated pass. `params.lights` is null here: each backend points it at
 /// its own copy of `lights`.
 struct PreparedPass {

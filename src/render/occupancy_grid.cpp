@@ -5,14 +5,15 @@
 #include <cstddef>
 
 #include "core/occupancy.hpp"
+#include "render/backend.hpp"
 
 namespace volren::core {
 namespace {
 
 using ParallelFor = std::function<void(std::size_t, const std::function<void(std::size_t)>&)>;
 
-/// Voxel (i, j, k) of a volume's raw samples (x fastest), compared as stored: for the integer
-/// types equality and != 0 are the same on the raw and on the normalized value.
+/// Voxel (i, j, k) of a volume's raw samples (x fastest), compared as stored (every type samples
+/// in its stored units, SPEC §1).
 template <class T>
 struct HostVoxels {
   const T* data;
@@ -106,7 +107,7 @@ OccupancyData build_occupancy(const Volume& volume, const ParallelFor& parallel_
         for (int cx = 0; cx < g.mx; ++cx) {
           const VoxelBlock b = voxel_block(cx, cy, static_cast<int>(cz), kCellVoxels, nx, ny, nz);
           const std::size_t c = cx + mx * cy + slab * cz;
-          value[c] = normalized_sample(voxel(b.x0, b.y0, b.z0));
+          value[c] = stored_sample(voxel(b.x0, b.y0, b.z0));
           constant[c] = constant_cell(block_matches_first(voxel, b, 0, 1), value[c]);
         }
       }
@@ -152,8 +153,9 @@ UniformRuns uniform_runs_for(const Pass& pass, const PassParams& params, int cel
     runs.emission = UniformEmission::from_absorption;
   } else if (e.is_constant()) {
     runs.emission = UniformEmission::constant;
-    // The constant as the sampler reads it (its 1x1x1 case: the one voxel, normalized).
-    runs.emission_constant = sample_trilinear(VolumeView{e.data(), e.type(), 1, 1, 1}, Vec3{});
+    // The constant as the sampler reads it (its 1x1x1 case: the one voxel).
+    runs.emission_constant = sample_trilinear(
+        VolumeView{e.data(), e.type(), 1, 1, 1, detail::sample_window_of(e)}, Vec3{});
   }
   return runs;
 }

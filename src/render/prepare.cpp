@@ -48,6 +48,20 @@ std::string num(double v) {
   return buf;
 }
 
+}  // namespace
+
+core::SampleWindow sample_window_of(const Volume& volume) {
+  core::SampleWindow w;
+  if (const std::optional<Window> win = volume.effective_window()) {
+    w.on = true;
+    w.lo = static_cast<float>(win->lo);
+    w.inv_width = static_cast<float>(1.0 / (win->hi - win->lo));
+  }
+  return w;
+}
+
+namespace {
+
 std::string str(float v) {
   std::string s = std::to_string(v);
   return s;
@@ -203,6 +217,10 @@ PreparedScene prepare_scene(std::span<const Pass> passes, const Camera& camera, 
                      1.0f / static_cast<float>(n.z)};
     p.grad_dq = {p.grad_offset.x / (2.0f * p.box_half.x), p.grad_offset.y / (2.0f * p.box_half.y),
                  p.grad_offset.z / (2.0f * p.box_half.z)};
+    p.grad_scale =
+        pass.gradient_mode == GradientMode::on_the_fly_original
+            ? Vec3{0.5f, 0.5f, 0.5f}
+            : Vec3{0.5f / p.grad_offset.x, 0.5f / p.grad_offset.y, 0.5f / p.grad_offset.z};
     // Extreme spacing ratios give a box that is flat (b -> 0), infinite or NaN in float, where
     // box coordinates become NaN (found by fuzz_scene).
     for (float b : {p.box_half.y, p.box_half.z}) {
@@ -241,12 +259,25 @@ PreparedScene prepare_scene(std::span<const Pass> passes, const Camera& camera, 
 
 namespace {
 
-/// The largest |value| of a volume's samples (uint samples read as at most 1).
+/// The largest |value| of a volume's samples (in stored units, SPEC §1).
 double max_abs(const Volume& v) {
-  if (v.type() != SampleType::float32) return 1.0;
   double m = 0.0;
-  for (float x : v.view<float>()) {
-    if (std::isfinite(x)) m = std::max(m, static_cast<double>(std::abs(x)));
+  const auto scan = [&m](auto samples) {
+    for (const auto x : samples) {
+      const double d = std::abs(static_cast<double>(x));
+      if (std::isfinite(d)) m = std::max(m, d);
+    }
+  };
+  switch (v.type()) {
+    case SampleType::uint8:
+      scan(v.view<std::uint8_t>());
+      break;
+    case SampleType::uint16:
+      scan(v.view<std::uint16_t>());
+      break;
+    case SampleType::float32:
+      scan(v.view<float>());
+      break;
   }
   return m;
 }

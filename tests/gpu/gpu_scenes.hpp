@@ -101,13 +101,19 @@ inline Volume make_volume(Dims n, SampleType type, const BlobField& f) {
       std::vector<std::uint8_t> d(count);
       for (std::size_t k = 0; k < count; ++k)
         d[k] = static_cast<std::uint8_t>(std::lround(std::clamp(v[k], 0.0, 1.0) * 255.0));
-      return Volume::from_vector(n, std::move(d));
+      // Integer volumes sample in stored units (SPEC §1); the window [0, 255] brings them back
+      // to the field's [0, 1] (and puts windows through both backends).
+      Volume u = Volume::from_vector(n, std::move(d));
+      u.set_window(Window{0.0, 255.0});
+      return u;
     }
     case SampleType::uint16: {
       std::vector<std::uint16_t> d(count);
       for (std::size_t k = 0; k < count; ++k)
         d[k] = static_cast<std::uint16_t>(std::lround(std::clamp(v[k], 0.0, 1.0) * 65535.0));
-      return Volume::from_vector(n, std::move(d));
+      Volume u = Volume::from_vector(n, std::move(d));
+      u.set_window(Window{0.0, 65535.0});
+      return u;
     }
     case SampleType::float32:
     default: {

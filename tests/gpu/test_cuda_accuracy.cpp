@@ -247,29 +247,70 @@ TEST_F(CudaPhantom, FloorRunsMatchSampleBySample) {
   }
 }
 
-// Integer volumes are normalized-float textures: they render like the float
-// volume holding value/255. (Reading them as raw integers would be 255x off.)
-TEST(CudaSampleTypes, Uint8MatchesFloatOfSameValues) {
+// Integer volumes are normalized-float textures whose reads are multiplied back
+// by the type's maximum: the same numbers stored as uint8, uint16 and float32
+// render alike (SPEC §1, stored units), lit, on the GPU and against the CPU.
+TEST(CudaSampleTypes, SameNumbersInEveryTypeRenderAlike) {
   VOLREN_REQUIRE_CUDA();
   std::mt19937 rng(7);
   const Dims n{20, 17, 23};
-  const Volume u8 = make_volume(n, SampleType::uint8, BlobField(rng, 4, false));
-  std::vector<float> f(n.count());
+  Volume u8 = make_volume(n, SampleType::uint8, BlobField(rng, 4, false));
+  u8.set_window(std::nullopt);  // stored units: 0 .. 255
   const auto src = u8.view<std::uint8_t>();
-  for (std::size_t i = 0; i < f.size(); ++i) f[i] = src[i] / 255.0f;
-  const Volume f32 = Volume::from_vector(n, std::move(f));
+  const Volume u16 = Volume::from_vector(n, std::vector<std::uint16_t>(src.begin(), src.end()));
+  const Volume f32 = Volume::from_vector(n, std::vector<float>(src.begin(), src.end()));
   Pass p;
-  p.absorption = p.emission = u8;
-  p.factors.absorption = 6.0f;
-  Pass q = p;
-  q.absorption = q.emission = f32;
+  p.factors = {1.0f / 255.0f, 6.0f / 255.0f, 1.0f};
+  p.illumination = henyey_greenstein(16, 0.6f);
+  p.lights = {{{2.0f, 5.0f, -6.0f}, {1.0f, 0.9f, 0.8f}}};
   Camera cam;
   cam.rotate(20, 30, 0);
   Renderer gpu = cuda_renderer();
-  const Image a = gpu.render(p, cam, 50, 40);
-  const Image b = gpu.render(q, cam, 50, 40);
-  ASSERT_GT(l2_norm(b), 1e-3);
-  EXPECT_LT(relative_l2(a, b), 1e-2);
+  Renderer cpu = cpu_renderer();
+  Pass q = p;
+  q.absorption = q.emission = f32;
+  const Image ref_gpu = gpu.render(q, cam, 50, 40);
+  const Image ref_cpu = cpu.render(q, cam, 50, 40);
+  ASSERT_GT(l2_norm(ref_cpu), 1e-3);
+  EXPECT_LT(relative_l2(ref_gpu, ref_cpu), kTolerance);
+  const Volume* integer_volumes[] = {&u8, &u16};
+  for (const Volume* v : integer_volumes) {
+    Pass r = p;
+    r.absorption = r.emission = *v;
+    const Image a = gpu.render(r, cam, 50, 40);
+    EXPECT_TRUE(all_finite(a));
+    EXPECT_LT(relative_l2(a, ref_gpu), kTolerance) << to_string(v->type());
+    EXPECT_LT(relative_l2(a, ref_cpu), kTolerance) << to_string(v->type());
+  }
+}
+
+// Windows are applied at sample time on the GPU too, with empty-space skipping
+// exact under them: windows with lo >= 0 (empty cells skipped), lo < 0 (none
+// skipped) and "auto", against the CPU.
+TEST(CudaWindows, WindowedScenesMatchTheCpu) {
+  VOLREN_REQUIRE_CUDA();
+  std::mt19937 rng(11);
+  const Dims n{40, 32, 28};
+  const Volume base = make_volume(n, SampleType::float32, BlobField(rng, 4, false));
+  const Window windows[] = {Window{0.1, 0.7}, Window{-0.5, 1.0}, Window::automatic()};
+  Renderer gpu = cuda_renderer();
+  Renderer cpu = cpu_renderer();
+  for (const Window& w : windows) {
+    Volume e = base.clone();
+    e.set_window(w);
+    Pass p;
+    p.absorption = p.emission = e;
+    p.factors = {1.0f, 6.0f, 1.0f};
+    p.illumination = henyey_greenstein(16, 0.6f);
+    p.lights = {{{2.0f, 5.0f, -6.0f}, {1.0f, 0.9f, 0.8f}}};
+    Camera cam;
+    cam.rotate(30, -20, 10);
+    const Image g = gpu.render(p, cam, 48, 36);
+    const Image c = cpu.render(p, cam, 48, 36);
+    EXPECT_TRUE(all_finite(g));
+    ASSERT_GT(l2_norm(c), 1e-3);
+    EXPECT_LT(relative_l2(g, c), kTolerance) << w.lo << " " << w.hi;
+  }
 }
 
 }  // namespace

@@ -26,7 +26,7 @@ double norm(D3 a) { return std::sqrt(dot(a, a)); }
 D3 to_d3(Vec3 v) { return {v.x, v.y, v.z}; }
 double component(D3 a, int axis) { return axis == 0 ? a.x : (axis == 1 ? a.y : a.z); }
 
-// A volume's samples converted once to normalized doubles.
+// A volume's samples converted once to doubles, in their stored units (SPEC §1).
 class Field {
  public:
   explicit Field(const Volume& volume) {
@@ -35,15 +35,20 @@ class Field {
     ny_ = static_cast<std::ptrdiff_t>(d.y);
     nz_ = static_cast<std::ptrdiff_t>(d.z);
     values_.reserve(d.x * d.y * d.z);
+    if (const std::optional<Window> w = volume.effective_window()) {
+      windowed_ = true;
+      lo_ = w->lo;
+      hi_ = w->hi;
+    }
     switch (volume.type()) {
       case SampleType::float32:
         for (float v : volume.view<float>()) values_.push_back(v);
         break;
       case SampleType::uint16:
-        for (std::uint16_t v : volume.view<std::uint16_t>()) values_.push_back(v / 65535.0);
+        for (std::uint16_t v : volume.view<std::uint16_t>()) values_.push_back(v);
         break;
       case SampleType::uint8:
-        for (std::uint8_t v : volume.view<std::uint8_t>()) values_.push_back(v / 255.0);
+        for (std::uint8_t v : volume.view<std::uint8_t>()) values_.push_back(v);
         break;
     }
   }
@@ -75,10 +80,15 @@ class Field {
           (ux ? w[0] : 1.0 - w[0]) * (uy ? w[1] : 1.0 - w[1]) * (uz ? w[2] : 1.0 - w[2]);
       sum += weight * voxel(ux ? hi[0] : lo[0], uy ? hi[1] : lo[1], uz ? hi[2] : lo[2]);
     }
+    // SPEC §1: a window [lo, hi] turns the sample v into clamp((v - lo)/(hi - lo), 0, 1).
+    if (windowed_) return std::clamp((sum - lo_) / (hi_ - lo_), 0.0, 1.0);
     return sum;
   }
 
  private:
+  bool windowed_ = false;
+  double lo_ = 0.0;
+  double hi_ = 1.0;
   std::ptrdiff_t nx_ = 1;
   std::ptrdiff_t ny_ = 1;
   std::ptrdiff_t nz_ = 1;
@@ -104,6 +114,7 @@ struct PassRef {
   double step;
   D3 b;  // box half extents
   D3 h;  // central-difference offsets (world units)
+  bool original_gradient = false;  // GradientMode::on_the_fly_original
   // Pass::masks (at most one): leaf fields, thresholds, postfix program, factors inside.
   std::vector<Field> mask_leaves;
   std::vector<double> mask_thresholds;
@@ -118,7 +129,8 @@ struct PassRef {
         f_a(pass.factors.absorption),
         f_r(pass.factors.reflection),
         color(to_d3(pass.color)),
-        tau(pass.opacity_threshold) {
+        tau(pass.opacity_threshold),
+        original_gradient(pass.gradient_mode == GradientMode::on_the_fly_original) {
     if (pass.gradient_x && pass.gradient_y && pass.gradient_z) {
       gradient[0].emplace(*pass.gradient_x);
       gradient[1].emplace(*pass.gradient_y);
@@ -187,8 +199,11 @@ D3 gradient(const PassRef& P, D3 p, D3 q) {
   const D3 ey{0.0, P.h.y, 0.0};
   const D3 ez{0.0, 0.0, P.h.z};
   auto E = [&](D3 world) { return P.emission.sample(P.box_coords(world)); };
-  return {(E(p + ex) - E(p - ex)) / 2.0, (E(p + ey) - E(p - ey)) / 2.0,
-          (E(p + ez) - E(p - ez)) / 2.0};
+  // Divided by the offsets' span 2h (world units), or by 2 in the original toolbox's form.
+  const D3 span =
+      P.original_gradient ? D3{2.0, 2.0, 2.0} : D3{2.0 * P.h.x, 2.0 * P.h.y, 2.0 * P.h.z};
+  return {(E(p + ex) - E(p - ex)) / span.x, (E(p + ey) - E(p - ey)) / span.y,
+          (E(p + ez) - E(p - ez)) / span.z};
 }
 
 // SPEC §5: colour s of one sample at world point p seen from eye o.

@@ -16,7 +16,7 @@
 namespace volren::test {
 
 /// SPEC §2 cell-centred trilinear sample with clamp-to-edge of `volume` at normalized
-/// coordinates q, in double precision (uint8 / 255, uint16 / 65535).
+/// coordinates q, in double precision (every type in its stored units).
 double reference_sample(const Volume& volume, double qx, double qy, double qz);
 
 /// SPEC §4 default step for emission dims n.

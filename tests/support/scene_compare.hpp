@@ -79,6 +79,7 @@ class SceneComparison {
     if (!(x.dims() == y.dims())) return differ(path, "dims differ");
     if (x.type() != y.type()) return differ(path, "sample types differ");
     if (std::memcmp(x.data(), y.data(), x.bytes()) != 0) return differ(path, "samples differ");
+    if (x.window() != y.window()) return differ(path, "windows differ");
     return true;
   }
 
@@ -155,7 +156,8 @@ class SceneComparison {
         !same(x.opacity_threshold, y.opacity_threshold, path + ".opacity_threshold") ||
         !same(x.element_size, y.element_size, path + ".element_size") ||
         !same(x.step, y.step, path + ".step") || !same(x.lights, y.lights, path + ".lights") ||
-        !same_value(x.allow_nonfinite, y.allow_nonfinite, path + ".allow_nonfinite")) {
+        !same_value(x.allow_nonfinite, y.allow_nonfinite, path + ".allow_nonfinite") ||
+        !same_value(x.gradient_mode, y.gradient_mode, path + ".gradient_mode")) {
       return false;
     }
     if (x.masks.size() != y.masks.size()) return differ(path + ".masks", "mask counts differ");
