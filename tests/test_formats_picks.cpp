@@ -456,6 +456,11 @@ TEST(FormatsPicks, InfoDescribesAndPrintsTheKeys) {
   EXPECT_EQ(v["read"], (nlohmann::json{{"channel", 0}, {"time", 0}}));
   // Channel 0, time 0 spans value_at(0, 0, ...) = 0 .. 4 + 16 + 96.
   EXPECT_EQ(v["range"], (nlohmann::json{0.0, 116.0}));
+  // The auto window (percentiles, tests/test_windows.cpp) lies within the range.
+  ASSERT_EQ(v["auto_window"].size(), 2u);
+  EXPECT_GE(v["auto_window"][0].get<double>(), 0.0);
+  EXPECT_LT(v["auto_window"][0].get<double>(), v["auto_window"][1].get<double>());
+  EXPECT_LE(v["auto_window"][1].get<double>(), 116.0);
 
   fs::create_directories(dir / "slices");
   for (std::size_t z = 0; z < kDims.z; ++z) {

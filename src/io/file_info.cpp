@@ -211,8 +211,10 @@ std::string volume_text(const LoadedVolume& v) {
   std::string range =
       r.empty() ? "range none" : "range [" + number(r.lo) + ", " + number(r.hi) + "]";
   if (r.nonfinite > 0) range += ", " + std::to_string(r.nonfinite) + " NaN/Inf samples";
+  const Window w = v.volume.auto_window();
   return "dims " + std::to_string(d.x) + " x " + std::to_string(d.y) + " x " + std::to_string(d.z) +
-         " (x, y, z), " + type + ", " + spacing_text(v) + ", " + range;
+         " (x, y, z), " + type + ", " + spacing_text(v) + ", " + range + ", auto window [" +
+         number(w.lo) + ", " + number(w.hi) + "]";
 }
 
 json volume_json(const LoadedVolume& v) {
@@ -251,6 +253,8 @@ json volume_json(const LoadedVolume& v) {
   o["file_unit"] = v.file_unit;
   const Range r = range_of(v.volume);
   o["range"] = r.empty() ? json(nullptr) : json{r.lo, r.hi};
+  const Window w = v.volume.auto_window();
+  o["auto_window"] = {w.lo, w.hi};
   o["nonfinite"] = r.nonfinite;
   o["notes"] = v.notes;
   return o;
