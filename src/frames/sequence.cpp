@@ -11,6 +11,7 @@
 #include <chrono>
 #include <cstddef>
 #include <future>
+#include <memory>
 #include <span>
 #include <string>
 #include <system_error>
@@ -75,7 +76,7 @@ Image kept_image(const float* src, int channels, int w, int h) {
 /// Finishes the kept frames [0, count) of `kept` (`channels` floats a pixel) on several threads,
 /// a batch at a time, and hands them to the sink in order; with `may_stop`, stops between
 /// batches when cancelled. Returns the frames delivered.
-int finish_kept(const std::vector<float>& kept, int channels, int count, int first, int w, int h,
+int finish_kept(const float* kept, int channels, int count, int first, int w, int h,
                 const OutputOptions& output, const ColorRange& range, unsigned threads,
                 bool may_stop, FrameSink& sink, const Steps& steps) {
   const std::size_t frame_floats = static_cast<std::size_t>(w) * h * channels;
@@ -92,7 +93,7 @@ int finish_kept(const std::vector<float>& kept, int channels, int count, int fir
     const int n = std::min(batch, count - b);
     std::vector<std::future<void>> work;
     for (int k = 0; k < n; ++k) {
-      const float* src = kept.data() + frame_floats * static_cast<std::size_t>(b + k);
+      const float* src = kept + frame_floats * static_cast<std::size_t>(b + k);
       const auto finish = [&, k, src] {
         finished[static_cast<std::size_t>(k)] =
             finish_frame(kept_image(src, channels, w, h), output, range);
@@ -240,12 +241,15 @@ SequenceReport render_sequence(Renderer& renderer, const Scene& scene, FrameSink
     report.render_seconds = clock.seconds();
   } else if (!twice) {
     check_host_allocation(frame_floats * static_cast<std::size_t>(count), sizeof(float), "frames");
-    std::vector<float> kept(frame_floats * static_cast<std::size_t>(count));
+    // Not zero-filled: a frame's pixels are written before they are read, and filling the
+    // whole sequence first cost time and memory before the first frame was rendered.
+    const std::unique_ptr<float[]> kept =
+        std::make_unique_for_overwrite<float[]>(frame_floats * static_cast<std::size_t>(count));
     int rendered = 0;
     for (int f = first; f < last && !steps.cancelled(); ++f) {
       render_frame_into(renderer, scene, f, img);
       report.range.extend(img, "frame");
-      keep_pixels(img, channels, kept.data() + frame_floats * static_cast<std::size_t>(rendered));
+      keep_pixels(img, channels, kept.get() + frame_floats * static_cast<std::size_t>(rendered));
       ++rendered;
       steps.report("rendering", rendered, count);
     }
@@ -254,7 +258,7 @@ SequenceReport render_sequence(Renderer& renderer, const Scene& scene, FrameSink
     // Cancelled while rendering: every frame rendered so far, normalized over those frames.
     // Cancelled while writing: the frames written by then.
     if (rendered > 0) {
-      report.delivered = finish_kept(kept, channels, rendered, first, w, h, output, report.range,
+      report.delivered = finish_kept(kept.get(), channels, rendered, first, w, h, output, report.range,
                                      options.finishing_threads, rendered == count, sink, steps);
     }
   } else {
