@@ -27,8 +27,9 @@ float decode(const std::uint8_t* p, volren::SampleType type, bool big) {
       std::memcpy(&f, b, 4);
       return f;
     }
-    case volren::SampleType::uint16: return static_cast<float>(b[0] | (b[1] << 8)) / 65535.0f;
-    case volren::SampleType::uint8: return static_cast<float>(b[0]) / 255.0f;
+    // Every type samples in its stored units (SPEC §1).
+    case volren::SampleType::uint16: return static_cast<float>(b[0] | (b[1] << 8));
+    case volren::SampleType::uint8: return static_cast<float>(b[0]);
   }
   return 0.0f;
 }
