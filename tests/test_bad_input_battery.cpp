@@ -786,6 +786,19 @@ TEST(FuzzRegressions, NiftiDataSizeIsCheckedBeforeLibniftiAllocates) {
   }
 }
 
+// A header whose data file list came out empty divided the claim by zero data files.
+TEST(FuzzRegressions, NrrdHeaderNamingNoDataFileIsAnError) {
+  if (!volren::have_nrrd()) GTEST_SKIP() << "no NRRD support in this build";
+  const fs::path p = fs::path(VOLREN_SOURCE_DIR) / "fuzz" / "regressions" / "nrrd" /
+                     "header_names_no_data_file.nrrd";
+  try {
+    (void)volren::read_nrrd(p);
+    ADD_FAILURE() << "read";
+  } catch (const volren::Error& e) {
+    EXPECT_EQ(e.argument(), p.string()) << e.what();
+  }
+}
+
 // A NRRD header's sizes are checked against its data before teem allocates them.
 TEST(FuzzRegressions, NrrdHeaderSizeIsCheckedBeforeTeemAllocates) {
   if (!volren::have_nrrd()) GTEST_SKIP() << "no NRRD support in this build";

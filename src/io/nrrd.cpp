@@ -426,6 +426,9 @@ std::vector<DataSource> read_header(TeemCall& teem, Nrrd* nrrd, const fs::path& 
     const std::uint64_t size = file_size(path, f);
     sources.push_back({f, offset, size > offset ? size - offset : 0});
   }
+  if (sources.empty()) {
+    fail(ErrorCategory::io, path, "names no data file and holds no data after its header");
+  }
   return sources;
 }
 
