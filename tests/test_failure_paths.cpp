@@ -12,6 +12,7 @@
 
 #include <algorithm>
 #include <csignal>
+#include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -20,6 +21,7 @@
 #include <iterator>
 #include <sstream>
 #include <string>
+#include <system_error>
 #include <vector>
 
 #include "support/cli_run.hpp"
@@ -538,14 +540,17 @@ TEST(CliInterrupt, Mp4KeepsTheFramesEncodedAndLeavesNoTemporary) {
   ScratchDir dir;
   const fs::path scene = dir.write("movie.json", slow_movie_scene());
   const fs::path out = dir.write("movie.mp4", kGood);
-  // The encoder's temporary grows once frames are encoded.
+  // The encoder's temporary grows once frames are encoded. A file may go between listing and
+  // asking for its size: error codes, not exceptions.
   const auto temporary_grew = [&] {
-    for (const auto& e : fs::directory_iterator(dir.path())) {
+    std::error_code ec;
+    for (const auto& e : fs::directory_iterator(dir.path(), ec)) {
       const std::string name = e.path().filename().string();
-      if (name != "movie.json" && name != "movie.mp4" && name != "stderr.log" &&
-          e.is_regular_file() && e.file_size() > 0) {
-        return true;
-      }
+      if (name == "movie.json" || name == "movie.mp4" || name == "stderr.log") continue;
+      std::error_code fe;
+      const bool regular = e.is_regular_file(fe);
+      const std::uintmax_t size = regular && !fe ? fs::file_size(e.path(), fe) : 0;
+      if (!fe && size > 0) return true;
     }
     return false;
   };
