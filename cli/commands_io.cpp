@@ -35,23 +35,9 @@ bool ends_with(const std::string& s, const std::string& suffix) {
          s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
 }
 
-enum class Format { hdf5, tiff, nrrd, nifti, raw, unknown };
+using Format = volren::VolumeFileFormat;
 
-Format format_of(const std::string& path) {
-  const std::string p = lower(path);
-  if (is_hdf5_path(path)) return Format::hdf5;
-  for (const char* e : {".tif", ".tiff"}) {
-    if (ends_with(p, e)) return Format::tiff;
-  }
-  for (const char* e : {".nrrd", ".nhdr"}) {
-    if (ends_with(p, e)) return Format::nrrd;
-  }
-  for (const char* e : {".nii", ".nii.gz", ".hdr"}) {
-    if (ends_with(p, e)) return Format::nifti;
-  }
-  if (ends_with(p, ".raw")) return Format::raw;
-  return Format::unknown;
-}
+Format format_of(const std::string& path) { return volren::volume_file_format(path); }
 
 std::string number(double v) {
   std::ostringstream s;
@@ -156,13 +142,7 @@ int IoCommands::run() const {
                  args_->lut_verbose);
 }
 
-bool is_hdf5_path(const std::string& path) {
-  const std::string p = lower(path);
-  for (const char* e : {".h5", ".hdf5", ".he5", ".hdf"}) {
-    if (ends_with(p, e)) return true;
-  }
-  return false;
-}
+bool is_hdf5_path(const std::string& path) { return format_of(path) == Format::hdf5; }
 
 int run_phantom_hdf5(const std::string& path, const std::vector<std::size_t>& size,
                      std::uint32_t seed, bool verbose) {

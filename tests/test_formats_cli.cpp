@@ -27,6 +27,27 @@ using volren::Volume;
 using volren::test::ScratchDir;
 using volren::test::shell_quote;
 
+TEST(VolumeFileFormat, ExtensionsInAnyCaseAndNothingElse) {
+  using volren::VolumeFileFormat;
+  using volren::volume_file_format;
+  EXPECT_EQ(volume_file_format("a/b.h5"), VolumeFileFormat::hdf5);
+  EXPECT_EQ(volume_file_format("B.HDF5"), VolumeFileFormat::hdf5);
+  EXPECT_EQ(volume_file_format("x.he5"), VolumeFileFormat::hdf5);
+  EXPECT_EQ(volume_file_format("x.hdf"), VolumeFileFormat::hdf5);
+  EXPECT_EQ(volume_file_format("stack.TIF"), VolumeFileFormat::tiff);
+  EXPECT_EQ(volume_file_format("stack.tiff"), VolumeFileFormat::tiff);
+  EXPECT_EQ(volume_file_format("v.nrrd"), VolumeFileFormat::nrrd);
+  EXPECT_EQ(volume_file_format("v.nhdr"), VolumeFileFormat::nrrd);
+  EXPECT_EQ(volume_file_format("m.nii"), VolumeFileFormat::nifti);
+  EXPECT_EQ(volume_file_format("m.Nii.Gz"), VolumeFileFormat::nifti);
+  EXPECT_EQ(volume_file_format("m.hdr"), VolumeFileFormat::nifti);
+  EXPECT_EQ(volume_file_format("d.raw"), VolumeFileFormat::raw);
+  EXPECT_EQ(volume_file_format("d.gz"), VolumeFileFormat::unknown);
+  EXPECT_EQ(volume_file_format("h5"), VolumeFileFormat::unknown);
+  EXPECT_EQ(volume_file_format("notes.h5.txt"), VolumeFileFormat::unknown);
+  EXPECT_EQ(volume_file_format(""), VolumeFileFormat::unknown);
+}
+
 #if defined(VOLREN_CLI_PATH)
 
 using volren::test::CliRun;

@@ -170,6 +170,12 @@ void write_nrrd(const std::filesystem::path& path, const Volume& volume,
 std::string describe_volume_file(const std::filesystem::path& path, const std::string& dataset,
                                  bool json, std::vector<std::string>& warnings);
 
+/// A volume file's format as its name says: the extension, in any case (.h5 .hdf5 .he5 .hdf,
+/// .tif .tiff, .nrrd .nhdr, .nii .nii.gz .hdr, .raw); `unknown` for any other name. Only the
+/// name is looked at (a folder of TIFF slices is the caller's to recognise).
+enum class VolumeFileFormat { hdf5, tiff, nrrd, nifti, raw, unknown };
+VolumeFileFormat volume_file_format(const std::filesystem::path& path);
+
 /// Formats this build can read (each needs its library at build time; see docs/formats.md).
 bool have_hdf5() noexcept;
 bool have_tiff() noexcept;

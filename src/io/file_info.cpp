@@ -4,10 +4,12 @@
 #include <cctype>
 #include <cmath>
 #include <cstdint>
+#include <initializer_list>
 #include <limits>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "volren/error.hpp"
@@ -32,31 +34,14 @@ const char* to_string(SpacingSource source) noexcept {
 
 namespace {
 
-enum class Format { hdf5, tiff, nrrd, nifti, unknown };
+using Format = VolumeFileFormat;
 
-bool ends_with(const std::string& s, const char* suffix) {
-  const std::string x(suffix);
-  return s.size() >= x.size() && s.compare(s.size() - x.size(), x.size(), x) == 0;
-}
-
+/// The format `volren info` reads: by name, and a folder is one of TIFF slices.
 Format format_of(const fs::path& path) {
-  std::string p = path.string();
-  for (char& c : p) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
   std::error_code ec;
-  if (fs::is_directory(path, ec)) return Format::tiff;  // a folder of slices
-  for (const char* e : {".h5", ".hdf5", ".he5", ".hdf"}) {
-    if (ends_with(p, e)) return Format::hdf5;
-  }
-  for (const char* e : {".tif", ".tiff"}) {
-    if (ends_with(p, e)) return Format::tiff;
-  }
-  for (const char* e : {".nrrd", ".nhdr"}) {
-    if (ends_with(p, e)) return Format::nrrd;
-  }
-  for (const char* e : {".nii", ".nii.gz", ".hdr"}) {
-    if (ends_with(p, e)) return Format::nifti;
-  }
-  return Format::unknown;
+  if (fs::is_directory(path, ec)) return Format::tiff;
+  const Format f = volume_file_format(path);
+  return f == Format::raw ? Format::unknown : f;  // raw files record no dims or type
 }
 
 const char* format_key(Format f) {
@@ -285,6 +270,24 @@ std::string layout_lines(const LoadedVolume& v, const std::string& indent) {
 }
 
 }  // namespace
+
+VolumeFileFormat volume_file_format(const fs::path& path) {
+  std::string p = path.string();
+  for (char& c : p) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  const auto ends_with = [&p](std::string_view suffix) {
+    return p.size() >= suffix.size() &&
+           p.compare(p.size() - suffix.size(), suffix.size(), suffix) == 0;
+  };
+  const auto any_of = [&](std::initializer_list<std::string_view> suffixes) {
+    return std::any_of(suffixes.begin(), suffixes.end(), ends_with);
+  };
+  if (any_of({".h5", ".hdf5", ".he5", ".hdf"})) return VolumeFileFormat::hdf5;
+  if (any_of({".tif", ".tiff"})) return VolumeFileFormat::tiff;
+  if (any_of({".nrrd", ".nhdr"})) return VolumeFileFormat::nrrd;
+  if (any_of({".nii", ".nii.gz", ".hdr"})) return VolumeFileFormat::nifti;
+  if (ends_with(".raw")) return VolumeFileFormat::raw;
+  return VolumeFileFormat::unknown;
+}
 
 std::string describe_volume_file(const fs::path& path, const std::string& dataset, bool as_json,
                                  std::vector<std::string>& warnings) {
