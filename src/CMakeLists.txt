@@ -9,6 +9,7 @@
 add_library(volren STATIC
   model/animation.cpp
   model/camera.cpp
+  model/clipping.cpp
   model/echo.cpp
   model/error.cpp
   model/illumination.cpp

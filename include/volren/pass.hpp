@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "volren/clipping.hpp"
 #include "volren/light.hpp"
 #include "volren/math.hpp"
 #include "volren/volume.hpp"
@@ -110,6 +111,10 @@ struct Pass {
   /// NaN/Inf voxels: false = error, true = warning with the count (they are
   /// then sampled as they are and may spread to pixels).
   bool allow_nonfinite = false;
+
+  // Clipping (docs/clipping.md): only the intersection of these clip planes and boxes is
+  // rendered; the ray's samples outside it are never taken. Empty: nothing is clipped.
+  Clipping clipping;
 
   bool has_precomputed_gradient() const {
     return gradient_x.has_value() && gradient_y.has_value() && gradient_z.has_value();

@@ -147,11 +147,13 @@ struct AllSamples {
   VOLREN_HD_INLINE int next(int k, const Ray&, float, float, int) const { return k; }
 };
 
-/// The samples t_k = t0 + k*Delta, 0 <= k < count, of one ray (SPEC §4);
-/// count == 0 when the ray misses the box.
+/// The samples t_k = t0 + k*Delta, first <= k < count, of one ray (SPEC §4): t0 is where the
+/// ray enters the box, so clipping (first > 0, or a smaller count) removes samples without
+/// moving the others. count == 0 when the ray misses the box or its clip region.
 struct RaySamples {
   float t0 = 0.0f;
   int count = 0;
+  int first = 0;
 };
 
 VOLREN_HD_INLINE RaySamples ray_samples(const PassParams& P, const Ray& ray) {
@@ -160,9 +162,18 @@ VOLREN_HD_INLINE RaySamples ray_samples(const PassParams& P, const Ray& ray) {
   if (!clip_to_box(ray, P.box_half, t0, t1)) return s;
   // Sample count: t_k = t0 + k*Delta <= t1.
   const float last = floorf((t1 - t0) / P.step);  // NaN fails the test below as well
+  int count = last < static_cast<float>(kMaxSamplesPerRay - 1) ? static_cast<int>(last) + 1
+                                                               : kMaxSamplesPerRay;
+  int first = 0;
+  if (P.clip_count > 0) {
+    float c0 = t0, c1 = t1;
+    if (!clip_interval(P.clips, P.clip_count, ray.origin, ray.dir, c0, c1)) return s;
+    clip_sample_range(t0, P.step, c0, c1, first, count);
+    if (first >= count) return s;
+  }
   s.t0 = t0;
-  s.count = last < static_cast<float>(kMaxSamplesPerRay - 1) ? static_cast<int>(last) + 1
-                                                             : kMaxSamplesPerRay;
+  s.count = count;
+  s.first = first;
   return s;
 }
 
@@ -201,6 +212,7 @@ VOLREN_HD_INLINE Rgba integrate_samples(const PassParams& P, const Sampler& S, c
                                         RaySamples span, int k_begin, int k_end, Rgba acc,
                                         Iterator iter = Iterator{}) {
   if (acc.a > P.tau) return acc;
+  if (k_begin < span.first) k_begin = span.first;  // samples before a clip region are not taken
   const float t0 = span.t0;
   const float dt = P.step;
   // q = (p + b) / (2b) (box_from_world) with the three divisions hoisted.
@@ -256,13 +268,19 @@ template <class Sampler, class Iterator = AllSamples>
 VOLREN_HD_INLINE Rgba integrate_ray(const PassParams& P, const Sampler& S, const Ray& ray,
                                     Iterator iter = Iterator{}) {
   const RaySamples span = ray_samples(P, ray);
-  return integrate_samples(P, S, ray, span, 0, span.count, Rgba{}, iter);
+  return integrate_samples(P, S, ray, span, span.first, span.count, Rgba{}, iter);
 }
 
 /// Segment k_begin..k_end of `count` samples when a ray is cut into
 /// `segments` parts of (nearly) equal sample counts.
 VOLREN_HD_INLINE int segment_begin(int count, int segment, int segments) {
   return static_cast<int>(static_cast<long long>(count) * segment / segments);
+}
+
+/// The first sample of segment `segment` when the samples first <= k < count of `span` are cut
+/// into `segments` parts of (nearly) equal sample counts; segment == segments gives count.
+VOLREN_HD_INLINE int segment_start(const RaySamples& span, int segment, int segments) {
+  return span.first + segment_begin(span.count - span.first, segment, segments);
 }
 
 /// Composites a segment integrated on its own from S = 0 (`seg`) behind the
@@ -296,8 +314,8 @@ VOLREN_HD_INLINE Rgba combine_segments(const PassParams& P, const Sampler& S, co
   for (int s = 0; s < segments; ++s) {
     if (composite_segment(acc, part(s), P.tau)) continue;
     const RaySamples span = ray_samples(P, ray);
-    return integrate_samples(P, S, ray, span, segment_begin(span.count, s, segments),
-                             segment_begin(span.count, s + 1, segments), acc, iter);
+    return integrate_samples(P, S, ray, span, segment_start(span, s, segments),
+                             segment_start(span, s + 1, segments), acc, iter);
   }
   return acc;
 }

@@ -7,6 +7,7 @@
 
 #include <type_traits>
 
+#include "core/clipping.hpp"
 #include "volren/config.hpp"
 #include "volren/light.hpp"
 #include "volren/math.hpp"
@@ -76,6 +77,11 @@ struct PassParams {
   MaskParams mask;
   bool precomputed_gradient;  ///< sample Gx, Gy, Gz instead of central differences
   bool illuminate;            ///< an illumination table and at least one light exist
+
+  // Clipping (volren/clipping.hpp): the pass's clip planes and boxes as clip_count slabs in
+  // memory the backend owns, like the light list; ray_samples() cuts each ray's interval to them.
+  const ClipSlab* clips;
+  int clip_count;
 };
 
 static_assert(std::is_trivially_copyable_v<CameraParams>);

@@ -116,6 +116,7 @@ class CpuBackend final : public BackendImpl {
     for (const PreparedPass& pp : scene.passes) {
       core::PassParams params = pp.params;
       params.lights = pp.lights.data();
+      params.clips = pp.clips.data();
       const core::OccupancyData& occupancy = occupancy_for(*pp.pass->absorption, used);
       const core::UniformRuns runs = uniform_runs_
                                          ? core::uniform_runs_for(*pp.pass, params, core::kCellVoxels)

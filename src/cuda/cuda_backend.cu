@@ -142,8 +142,8 @@ __global__ void __launch_bounds__(kBlockThreads, VOLREN_CUDA_MIN_BLOCKS)
     if (px < camera.width && py < camera.height) {
       const core::Ray ray = core::camera_ray(camera, px, py);
       const core::RaySamples span = core::ray_samples(params, ray);
-      const int k_begin = core::segment_begin(span.count, at.segment, segments);
-      const int k_end = core::segment_begin(span.count, at.segment + 1, segments);
+      const int k_begin = core::segment_start(span, at.segment, segments);
+      const int k_end = core::segment_start(span, at.segment + 1, segments);
       const core::Rgba c = core::integrate_samples(params, sampler, ray, span, k_begin, k_end,
                                                    core::Rgba{}, iterator);
       const std::size_t i = static_cast<std::size_t>(py) * camera.width + px;
@@ -340,6 +340,8 @@ class CudaBackend final : public detail::BackendImpl {
     const std::size_t pixels = static_cast<std::size_t>(scene.width) * scene.height;
     std::size_t light_count = 0;
     for (const detail::PreparedPass& p : scene.passes) light_count += p.lights.size();
+    std::size_t clip_count = 0;
+    for (const detail::PreparedPass& p : scene.passes) clip_count += p.clips.size();
 
     VOLREN_CUDA_CHECK(cudaEventRecord(events_[0], stream_));
     const std::vector<VolumeUse> uses = collect_uses(scene);
@@ -367,6 +369,7 @@ class CudaBackend final : public detail::BackendImpl {
     }
     const std::size_t segment_values = most_segments > 1 ? most_segments * pixels : 0;
     cache_->ensure_resident(uses, output_.growth_bytes(pixels) + lights_.growth_bytes(light_count) +
+                                      clips_.growth_bytes(clip_count) +
                                       task_counters_.growth_bytes(counters) +
                                       segment_out_.growth_bytes(segment_values) + occupancy_bytes);
     update_occupancy(scene);
@@ -383,6 +386,16 @@ class CudaBackend final : public detail::BackendImpl {
                                         host_lights_.size() * sizeof(Light), cudaMemcpyHostToDevice,
                                         stream_));
     }
+    clips_.reserve(std::max<std::size_t>(clip_count, 1));
+    host_clips_.clear();
+    for (const detail::PreparedPass& p : scene.passes) {
+      host_clips_.insert(host_clips_.end(), p.clips.begin(), p.clips.end());
+    }
+    if (!host_clips_.empty()) {
+      VOLREN_CUDA_CHECK(cudaMemcpyAsync(clips_.data(), host_clips_.data(),
+                                        host_clips_.size() * sizeof(core::ClipSlab),
+                                        cudaMemcpyHostToDevice, stream_));
+    }
     VOLREN_CUDA_CHECK(cudaEventRecord(events_[1], stream_));
 
     if (scene.passes.empty()) {
@@ -394,6 +407,7 @@ class CudaBackend final : public detail::BackendImpl {
           cudaMemsetAsync(task_counters_.data(), 0, counters * sizeof(unsigned int), stream_));
     }
     std::size_t light_offset = 0;
+    std::size_t clip_offset = 0;
     unsigned int* counter = task_counters_.data();
     for (std::size_t i = 0; i < scene.passes.size(); ++i) {
       const detail::PreparedPass& p = scene.passes[i];
@@ -401,6 +415,9 @@ class CudaBackend final : public detail::BackendImpl {
       params.lights = lights_.data() + light_offset;
       params.light_count = static_cast<int>(p.lights.size());
       light_offset += p.lights.size();
+      params.clips = clips_.data() + clip_offset;
+      params.clip_count = static_cast<int>(p.clips.size());
+      clip_offset += p.clips.size();
       const TextureSampler sampler = make_sampler(p);
       const Volume& absorption = *p.pass->absorption;
       const auto occ = occupancy_.find(absorption.id());
@@ -465,8 +482,8 @@ class CudaBackend final : public detail::BackendImpl {
     DeviceScope scope(device_);
     MemoryReport r;
     cache_->fill_report(r);
-    std::size_t buffers =
-        output_.bytes() + segment_out_.bytes() + lights_.bytes() + task_counters_.bytes();
+    std::size_t buffers = output_.bytes() + segment_out_.bytes() + lights_.bytes() +
+                          clips_.bytes() + task_counters_.bytes();
     for (const auto& [id, occ] : occupancy_) buffers += occ.bytes();
     r.buffer_bytes += buffers;
     r.resident_bytes += buffers;
@@ -489,9 +506,12 @@ class CudaBackend final : public detail::BackendImpl {
     output_.release();
     segment_out_.release();
     lights_.release();
+    clips_.release();
     task_counters_.release();
     host_lights_.clear();
     host_lights_.shrink_to_fit();
+    host_clips_.clear();
+    host_clips_.shrink_to_fit();
   }
 
   void destroy_handles() noexcept {
@@ -605,12 +625,14 @@ class CudaBackend final : public detail::BackendImpl {
   int forced_segments_ = 0;           ///< VOLREN_CUDA_SEGMENTS; 0: segments_for() decides
   std::size_t segment_buffer_bytes_ = kSegmentBufferBytes;  ///< most for segment_out_
   DeviceBuffer<Light> lights_;
+  DeviceBuffer<core::ClipSlab> clips_;        ///< every pass's clip slabs, pass after pass
   DeviceBuffer<unsigned int> task_counters_;  ///< one per kernel launch of a frame
   int grid_skip_ = 1;                         ///< resident blocks of the kernel instances
   int grid_runs_ = 1;
   int grid_all_ = 1;
   unsigned int tasks_per_launch_ = 0xffffffffu / 2;
   std::vector<Light> host_lights_;
+  std::vector<core::ClipSlab> host_clips_;
   detail::CudaFrameTimings timings_;
 };
 

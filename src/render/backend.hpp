@@ -21,12 +21,13 @@ namespace volren::detail {
 /// A volume's window as the samplers apply it (Volume::effective_window; off when it has none).
 core::SampleWindow sample_window_of(const Volume& volume);
 
-/// One validated pass. `params.lights` is null here: each backend points it at
-/// its own copy of `lights`.
+/// One validated pass. `params.lights` and `params.clips` are null here: each backend points
+/// them at its own copies of `lights` and `clips`.
 struct PreparedPass {
   const Pass* pass = nullptr;  ///< the caller's pass, alive for the duration of render()
   core::PassParams params{};
   std::vector<Light> lights;
+  std::vector<core::ClipSlab> clips;  ///< Pass::clipping in world coordinates
 };
 
 struct PreparedScene {

@@ -23,6 +23,39 @@ Vec3 box_half_extent(const Dims& n, Vec3 s) {
   return {1.0f, static_cast<float>(s.y * n.y / wx), static_cast<float>(s.z * n.z / wx)};
 }
 
+std::vector<core::ClipSlab> clip_slabs(const Clipping& clipping, const Dims& n, Vec3 spacing) {
+  // Physical units: the box's x extent 2 (world) is s_x * n_x physical units, and b scales
+  // every axis alike (SPEC §2), so one factor converts every length and position.
+  const double world_per_physical = 2.0 / (static_cast<double>(spacing.x) * n.x);
+  const auto scale = [&](ClipUnits units) {
+    return units == ClipUnits::physical ? world_per_physical : 1.0;
+  };
+  const auto to_float = [](double v) { return static_cast<float>(std::clamp(v, -3.4e38, 3.4e38)); };
+  std::vector<core::ClipSlab> slabs;
+  slabs.reserve(clipping.planes.size() + 3 * clipping.boxes.size());
+  for (const ClipPlane& plane : clipping.planes) {
+    const double nx = plane.normal.x, ny = plane.normal.y, nz = plane.normal.z;
+    const double len = std::sqrt(nx * nx + ny * ny + nz * nz);
+    const Vec3 unit{static_cast<float>(nx / len), static_cast<float>(ny / len),
+                    static_cast<float>(nz / len)};
+    slabs.push_back({unit, to_float(plane.offset * scale(plane.units)), core::kNoUpperBound});
+  }
+  for (const ClipBox& box : clipping.boxes) {
+    const double k = scale(box.units);
+    for (int axis = 0; axis < 3; ++axis) {
+      const Vec3 u = box.rotation.column(axis);
+      const double len = std::sqrt(double(u.x) * u.x + double(u.y) * u.y + double(u.z) * u.z);
+      const double ux = u.x / len, uy = u.y / len, uz = u.z / len;
+      const double mid = k * (ux * box.center.x + uy * box.center.y + uz * box.center.z);
+      const double half = 0.5 * k * static_cast<double>(box.size[axis]);
+      slabs.push_back({{static_cast<float>(ux), static_cast<float>(uy), static_cast<float>(uz)},
+                       to_float(mid - half),
+                       std::min(to_float(mid + half), std::nextafter(core::kNoUpperBound, 0.0f))});
+    }
+  }
+  return slabs;
+}
+
 core::CameraParams make_camera_params(const Camera& camera, int width, int height) {
   core::CameraParams c{};
   c.x_axis = camera.rotation.column(0);
@@ -235,10 +268,13 @@ PreparedScene prepare_scene(std::span<const Pass> passes, const Camera& camera, 
       }
     }
 
+    validate_clipping(pass.clipping, at + ".clipping");
+
     PreparedPass pp;
     pp.pass = &pass;
     pp.lights = pass.lights;
     const Dims n = pass.emission->dims();
+    pp.clips = clip_slabs(pass.clipping, n, pass.element_size);
     core::PassParams& p = pp.params;
     p.box_half = box_half_extent(n, pass.element_size);
     p.grad_offset = {1.0f / static_cast<float>(n.x), 1.0f / static_cast<float>(n.y),
@@ -280,6 +316,8 @@ PreparedScene prepare_scene(std::span<const Pass> passes, const Camera& camera, 
     p.mask = mask;
     p.precomputed_gradient = pass.has_precomputed_gradient();
     p.illuminate = illuminate;
+    p.clips = nullptr;
+    p.clip_count = static_cast<int>(pp.clips.size());
     scene.passes.push_back(std::move(pp));
   }
   warn_extent_mismatch(passes, warn);

@@ -5,6 +5,7 @@
 #include <functional>
 #include <span>
 #include <string>
+#include <vector>
 
 #include "render/backend.hpp"
 #include "volren/camera.hpp"
@@ -19,6 +20,10 @@ float default_step(const Dims& n);
 
 /// SPEC §2 half extents b of the box for emission dims n and spacing s.
 Vec3 box_half_extent(const Dims& n, Vec3 spacing);
+
+/// A pass's clip planes and boxes (validated) as world-coordinate slabs for emission dims n and
+/// spacing s: one per plane, three per box (its axes in order).
+std::vector<core::ClipSlab> clip_slabs(const Clipping& clipping, const Dims& n, Vec3 spacing);
 
 core::CameraParams make_camera_params(const Camera& camera, int width, int height);
 
