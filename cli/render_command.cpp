@@ -6,6 +6,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <array>
 #include <filesystem>
 #include <iostream>
 #include <limits>
@@ -14,6 +15,7 @@
 #include <vector>
 
 #include "terminal.hpp"
+#include "volren/clipping.hpp"
 #include "volren/error.hpp"
 #include "volren/frames.hpp"
 #include "volren/movie.hpp"
@@ -45,6 +47,9 @@ struct RenderCommand::Args {
   std::string frames;  ///< "A:B", half-open, 0-based
   std::optional<int> frame;
   std::string variant;
+  std::vector<std::array<float, 4>> clip_planes;  ///< one per --clip-plane
+  std::vector<std::array<float, 6>> clip_boxes;   ///< one per --clip-box
+  std::string clip_units = "box";
 };
 
 namespace {
@@ -159,6 +164,46 @@ void apply_camera_flags(const Args& args, volren::Scene& scene) {
   with_flag_names([&] { camera.validate(); });
 }
 
+/// --clip-plane and --clip-box add clip objects to every pass, after the scene's own (so the
+/// indices the scene's animation keys stay valid).
+template <class Args>
+void apply_clip_flags(const Args& args, volren::Scene& scene) {
+  const volren::ClipUnits units = volren::parse_clip_units(args.clip_units, "--clip-units");
+  volren::Clipping added;
+  for (const std::array<float, 4>& v : args.clip_planes) {
+    added.planes.push_back({{v[0], v[1], v[2]}, v[3], units});
+  }
+  for (const std::array<float, 6>& v : args.clip_boxes) {
+    volren::ClipBox box;
+    box.center = {v[0], v[1], v[2]};
+    box.size = {v[3], v[4], v[5]};
+    box.units = units;
+    added.boxes.push_back(box);
+  }
+  // The library's rules, one flag occurrence at a time: "--clip-box: #2 size: each edge ...".
+  const auto check = [](const volren::Clipping& one, const char* flag, std::size_t k) {
+    try {
+      volren::validate_clipping(one, "");
+    } catch (const Error& e) {
+      const std::string& at = e.argument();
+      throw Error(
+          e.category(), flag,
+          "#" + std::to_string(k + 1) + " " + at.substr(at.rfind('.') + 1) + ": " + e.rule());
+    }
+  };
+  for (std::size_t k = 0; k < added.planes.size(); ++k) {
+    check({{added.planes[k]}, {}}, "--clip-plane", k);
+  }
+  for (std::size_t k = 0; k < added.boxes.size(); ++k) {
+    check({{}, {added.boxes[k]}}, "--clip-box", k);
+  }
+  for (volren::Pass& pass : scene.passes) {
+    pass.clipping.planes.insert(pass.clipping.planes.end(), added.planes.begin(),
+                                added.planes.end());
+    pass.clipping.boxes.insert(pass.clipping.boxes.end(), added.boxes.begin(), added.boxes.end());
+  }
+}
+
 void print_verbose(const volren::Renderer& renderer, const volren::Scene& scene,
                    const volren::RenderFileReport& r) {
   std::cerr << "volren: backend " << volren::to_string(renderer.backend()) << " on "
@@ -262,6 +307,19 @@ RenderCommand::RenderCommand(CLI::App& app) : args_(std::make_unique<Args>()) {
                        "Apply the scene's \"variants\".NAME (a JSON merge patch) before parsing; "
                        "default: \"cuda\" when rendering on CUDA and the scene has it; \"none\" "
                        "applies none");
+  command_->add_option(
+      "--clip-plane", a.clip_planes,
+      "Clip plane NX NY NZ D added to every pass: keeps the side the normal points "
+      "to, dot(normalize(N), x) >= D (docs/clipping.md); repeatable");
+  command_->add_option(
+      "--clip-box", a.clip_boxes,
+      "Axis-aligned clip box CX CY CZ SX SY SZ (centre, edge lengths) added to every "
+      "pass: keeps its inside; repeatable");
+  command_
+      ->add_option("--clip-units", a.clip_units,
+                   "Units of --clip-plane and --clip-box: box (world, the box is [-b, b]; "
+                   "default) or physical (element_size units from the box centre)")
+      ->check(CLI::IsMember({"box", "physical"}));
   command_->add_flag("-v,--verbose", a.verbose,
                      "Print backend, device, image size and render time to stderr");
   command_->add_flag("-q,--quiet", a.quiet,
@@ -322,6 +380,7 @@ int RenderCommand::run() const {
                 "\"image\": {\"width\": W, \"height\": H})");
   }
   apply_camera_flags(args, scene);
+  apply_clip_flags(args, scene);
 
   const bool defaulted = args.output.empty();
   const fs::path out =

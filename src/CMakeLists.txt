@@ -32,6 +32,7 @@ add_library(volren STATIC
   io/raw.cpp
   io/scene.cpp
   io/scene_camera.cpp
+  io/scene_clipping.cpp
   io/scene_file.cpp
   io/scene_writer.cpp
   io/json_text.cpp

@@ -52,6 +52,19 @@ struct PassAnimation {
   /// Pass::masks[0].factors (the factors applied inside the pass's mask).
   std::vector<Key<float>> mask_emission, mask_absorption, mask_reflection;
 
+  // Clipping (docs/clipping.md): tracks of Pass::clipping.planes[i] and .boxes[i], by index (an
+  // entry with empty tracks keys nothing). A keyed normal or offset replaces the plane's, a keyed
+  // centre or size the box's; units and box rotations are not keyed.
+  struct ClipPlaneTracks {
+    std::vector<Key<Vec3>> normal;
+    std::vector<Key<float>> offset;
+  };
+  struct ClipBoxTracks {
+    std::vector<Key<Vec3>> center, size;
+  };
+  std::vector<ClipPlaneTracks> clip_planes;
+  std::vector<ClipBoxTracks> clip_boxes;
+
   bool empty() const;
 };
 
@@ -76,7 +89,8 @@ struct Animation {
 /// Throws Error(invalid_argument) naming the field ("animation.passes[1].emission[2].frame") when
 /// frames < 1, fps is not finite and > 0, keys are outside [0, frames) or not strictly increasing,
 /// a keyed value is not finite, an opacity threshold leaves (0, 1], there are more pass entries
-/// than passes, or a mask track belongs to a pass without exactly one mask.
+/// than passes, a mask track belongs to a pass without exactly one mask, a clip track names a
+/// plane or box the pass does not have, a keyed normal is zero or a keyed box size is not > 0.
 void validate_animation(const Animation& animation, std::span<const Pass> passes);
 
 /// Linear interpolation of a track at `frame` (fallback when the track is empty). Endpoints are

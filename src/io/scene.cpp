@@ -18,6 +18,7 @@
 #include "io/json_fields.hpp"
 #include "io/scene_animation.hpp"
 #include "io/scene_camera.hpp"
+#include "io/scene_clipping.hpp"
 #include "io/scene_document.hpp"
 #include "io/volume_sources.hpp"
 #include "volren/error.hpp"
@@ -345,12 +346,13 @@ void check_finite_voxels(const Pass& pass, const json& j, const std::string& pat
 
 Pass parse_pass(const json& j, const std::string& path,
                 const std::map<std::string, Volume>& volumes,
-                const std::vector<Light>& scene_lights, const std::map<std::string, Mask>& masks) {
+                const std::vector<Light>& scene_lights, const std::map<std::string, Mask>& masks,
+                const Clipping& scene_clipping) {
   object_at(j, path);
   check_keys(j, path,
              {"emission", "absorption", "reflection", "illumination", "factors", "color",
               "opacity_threshold", "element_size", "gradient", "step", "lights", "mask",
-              "allow_nonfinite"});
+              "allow_nonfinite", "clip"});
   Pass pass;
   pass.emission = volume_ref(require(j, path, "emission"), member(path, "emission"), volumes);
   pass.absorption = volume_ref(require(j, path, "absorption"), member(path, "absorption"), volumes);
@@ -409,6 +411,11 @@ Pass parse_pass(const json& j, const std::string& path,
   }
   if (const json* v = find(j, "allow_nonfinite")) {
     pass.allow_nonfinite = json_fields::boolean(*v, member(path, "allow_nonfinite"));
+  }
+  // The scene's clip objects apply to every pass; the pass's own are added (the intersection).
+  pass.clipping = scene_clipping;
+  if (const json* v = find(j, "clip")) {
+    scene_detail::parse_clip_list(*v, member(path, "clip"), pass.clipping);
   }
   check_finite_voxels(pass, j, path, volumes);
   return pass;
@@ -557,7 +564,7 @@ Scene build(const json& root, const fs::path& base_dir) {
   // "masks", "stereo", "animation", "output", "variants": src/io/scene_animation.cpp.
   check_keys(root, "",
              {"image", "backend", "camera", "lights", "volumes", "passes", "masks", "stereo",
-              "animation", "output", "variants"});
+              "animation", "output", "variants", "clip"});
   Scene scene;
 
   // Without "image" the size stays 0 x 0, for a front end to set (volren render --width
@@ -579,6 +586,8 @@ Scene build(const json& root, const fs::path& base_dir) {
 
   std::vector<Light> lights;
   if (const json* v = find(root, "lights")) lights = parse_lights(*v, "lights");
+  Clipping clipping;
+  if (const json* v = find(root, "clip")) scene_detail::parse_clip_list(*v, "clip", clipping);
 
   const json& volumes = object_at(require(root, "", "volumes"), "volumes");
   VolumeBuilder builder(base_dir);
@@ -595,7 +604,7 @@ Scene build(const json& root, const fs::path& base_dir) {
   if (passes.empty()) fail("passes", "needs at least one pass");
   for (std::size_t i = 0; i < passes.size(); ++i) {
     scene.passes.push_back(
-        parse_pass(passes[i], element("passes", i), scene.volumes, lights, scene.masks));
+        parse_pass(passes[i], element("passes", i), scene.volumes, lights, scene.masks, clipping));
     // Spacing is a pass property (SPEC §14), but files record it per volume: a pass that gives
     // no element_size takes its emission volume's file spacing.
     if (!passes[i].contains("element_size")) {

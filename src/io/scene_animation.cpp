@@ -15,6 +15,7 @@
 
 #include "io/json_fields.hpp"
 #include "io/scene_camera.hpp"
+#include "io/scene_clipping.hpp"
 #include "volren/animation.hpp"
 #include "volren/camera.hpp"
 #include "volren/error.hpp"
@@ -262,7 +263,10 @@ int keyed_frame(const json& key, const std::string& path, int frames, int previo
 void parse_pass_key(const json& j, const std::string& path, int frame, const Pass& pass,
                     PassAnimation& out) {
   object_at(j, path);
-  check_keys(j, path, {"factors", "color", "opacity_threshold", "mask_factors"});
+  check_keys(
+      j, path,
+      {"factors", "color", "opacity_threshold", "mask_factors", "clip_planes", "clip_boxes"});
+  parse_clip_keys(j, path, frame, pass, out);
   if (const json* f = find(j, "factors")) {
     const std::string at = member(path, "factors");
     object_at(*f, at);

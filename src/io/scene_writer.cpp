@@ -104,6 +104,36 @@ Value lights(const std::vector<Light>& ls, std::string_view path) {
   return a;
 }
 
+/// A pass's clip planes, then its boxes, as a "clip" list (the parser keeps each kind in order).
+Value clip_list(const Clipping& c, std::string_view path) {
+  Value a = Value::array();
+  std::size_t i = 0;
+  for (const ClipPlane& p : c.planes) {
+    const std::string at = element(path, i++);
+    const std::string pat = member(at, "plane");
+    Value plane = Value::object();
+    plane.add("normal", vec(p.normal, member(pat, "normal")));
+    plane.add("offset", num(p.offset, member(pat, "offset")));
+    Value o = Value::object();
+    o.add("plane", std::move(plane));
+    o.add("units", str(to_string(p.units), member(at, "units")));
+    a.push(std::move(o));
+  }
+  for (const ClipBox& b : c.boxes) {
+    const std::string at = element(path, i++);
+    const std::string bat = member(at, "box");
+    Value box = Value::object();
+    box.add("center", vec(b.center, member(bat, "center")));
+    box.add("size", vec(b.size, member(bat, "size")));
+    box.add("rotation", matrix(b.rotation, member(bat, "rotation")));
+    Value o = Value::object();
+    o.add("box", std::move(box));
+    o.add("units", str(to_string(b.units), member(at, "units")));
+    a.push(std::move(o));
+  }
+  return a;
+}
+
 bool same_lights(const std::vector<Light>& a, const std::vector<Light>& b) {
   return std::equal(a.begin(), a.end(), b.begin(), b.end(), [](const Light& x, const Light& y) {
     return same_bits(x.position, y.position) && same_bits(x.color, y.color);
@@ -158,6 +188,45 @@ Value pass_key(const PassAnimation& p, int frame, std::string_view path) {
   Value m = keyed_factors(p.mask_emission, p.mask_absorption, p.mask_reflection, frame,
                           member(path, "mask_factors"));
   if (!m.empty()) o.add("mask_factors", std::move(m));
+  // Clip tracks: entries up to the last plane (box) keyed at `frame`, {} for those in between.
+  std::vector<Value> planes;
+  std::size_t used = 0;
+  for (std::size_t i = 0; i < p.clip_planes.size(); ++i) {
+    const std::string at = element(member(path, "clip_planes"), i);
+    Value k = Value::object();
+    if (const Vec3* n = key_at(p.clip_planes[i].normal, frame)) {
+      k.add("normal", vec(*n, member(at, "normal")));
+    }
+    if (const float* d = key_at(p.clip_planes[i].offset, frame)) {
+      k.add("offset", num(*d, member(at, "offset")));
+    }
+    if (!k.empty()) used = i + 1;
+    planes.push_back(std::move(k));
+  }
+  if (used > 0) {
+    Value list = Value::array();
+    for (std::size_t i = 0; i < used; ++i) list.push(std::move(planes[i]));
+    o.add("clip_planes", std::move(list));
+  }
+  std::vector<Value> boxes;
+  used = 0;
+  for (std::size_t i = 0; i < p.clip_boxes.size(); ++i) {
+    const std::string at = element(member(path, "clip_boxes"), i);
+    Value k = Value::object();
+    if (const Vec3* c = key_at(p.clip_boxes[i].center, frame)) {
+      k.add("center", vec(*c, member(at, "center")));
+    }
+    if (const Vec3* s = key_at(p.clip_boxes[i].size, frame)) {
+      k.add("size", vec(*s, member(at, "size")));
+    }
+    if (!k.empty()) used = i + 1;
+    boxes.push_back(std::move(k));
+  }
+  if (used > 0) {
+    Value list = Value::array();
+    for (std::size_t i = 0; i < used; ++i) list.push(std::move(boxes[i]));
+    o.add("clip_boxes", std::move(list));
+  }
   return o;
 }
 
@@ -496,6 +565,7 @@ class Writer {
       o.add("mask", std::move(m));
     }
     if (p.allow_nonfinite) o.add("allow_nonfinite", boolean(true));
+    if (!p.clipping.empty()) o.add("clip", clip_list(p.clipping, member(path, "clip")));
     return o;
   }
 
@@ -513,6 +583,14 @@ class Writer {
         add_frames(*t, frames);
       }
       add_frames(p.color, frames);
+      for (const PassAnimation::ClipPlaneTracks& t : p.clip_planes) {
+        add_frames(t.normal, frames);
+        add_frames(t.offset, frames);
+      }
+      for (const PassAnimation::ClipBoxTracks& t : p.clip_boxes) {
+        add_frames(t.center, frames);
+        add_frames(t.size, frames);
+      }
     }
     Value keys = Value::array();
     std::size_t k = 0;

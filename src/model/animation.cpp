@@ -95,6 +95,43 @@ void require_finite3(Vec3 v, const std::string& at) {
   if (!std::isfinite(v.x) || !std::isfinite(v.y) || !std::isfinite(v.z)) fail(at, "must be finite");
 }
 
+/// The clip tracks of one pass's animation (`at`: "animation.passes[i]") against its clipping.
+void validate_clip_tracks(const PassAnimation& p, const Clipping& clipping, int n,
+                          const std::string& at) {
+  const auto finite = [](float v, const std::string& where) { require_finite(v, where); };
+  const auto normal = [](Vec3 v, const std::string& where) {
+    require_finite3(v, where);
+    if (v.x == 0.0f && v.y == 0.0f && v.z == 0.0f) {
+      fail(where, "a clip plane normal must not be zero");
+    }
+  };
+  const auto size = [](Vec3 v, const std::string& where) {
+    require_finite3(v, where);
+    if (!(v.x > 0.0f && v.y > 0.0f && v.z > 0.0f)) fail(where, "each edge length must be > 0");
+  };
+  const auto finite3 = [](Vec3 v, const std::string& where) { require_finite3(v, where); };
+  for (std::size_t j = 0; j < p.clip_planes.size(); ++j) {
+    const std::string pat = at + ".clip_planes[" + std::to_string(j) + "]";
+    const PassAnimation::ClipPlaneTracks& t = p.clip_planes[j];
+    if ((!t.normal.empty() || !t.offset.empty()) && j >= clipping.planes.size()) {
+      fail(pat, "keys clip plane " + std::to_string(j) + " but the pass has " +
+                    std::to_string(clipping.planes.size()) + " clip planes");
+    }
+    validate_keys(t.normal, n, pat + ".normal", normal);
+    validate_keys(t.offset, n, pat + ".offset", finite);
+  }
+  for (std::size_t j = 0; j < p.clip_boxes.size(); ++j) {
+    const std::string bat = at + ".clip_boxes[" + std::to_string(j) + "]";
+    const PassAnimation::ClipBoxTracks& t = p.clip_boxes[j];
+    if ((!t.center.empty() || !t.size.empty()) && j >= clipping.boxes.size()) {
+      fail(bat, "keys clip box " + std::to_string(j) + " but the pass has " +
+                    std::to_string(clipping.boxes.size()) + " clip boxes");
+    }
+    validate_keys(t.center, n, bat + ".center", finite3);
+    validate_keys(t.size, n, bat + ".size", size);
+  }
+}
+
 }  // namespace
 
 Quat quat_from_matrix(const Mat3& r, const char* argument) {
@@ -175,7 +212,12 @@ Mat3 rotation_power(const Mat3& rotation, double t) {
 bool PassAnimation::empty() const {
   return emission.empty() && absorption.empty() && reflection.empty() && color.empty() &&
          opacity_threshold.empty() && mask_emission.empty() && mask_absorption.empty() &&
-         mask_reflection.empty();
+         mask_reflection.empty() &&
+         std::all_of(
+             clip_planes.begin(), clip_planes.end(),
+             [](const ClipPlaneTracks& t) { return t.normal.empty() && t.offset.empty(); }) &&
+         std::all_of(clip_boxes.begin(), clip_boxes.end(),
+                     [](const ClipBoxTracks& t) { return t.center.empty() && t.size.empty(); });
 }
 
 float interpolate(std::span<const Key<float>> keys, double frame, float fallback) {
@@ -231,6 +273,7 @@ void validate_animation(const Animation& animation, std::span<const Pass> passes
                                       "] has " + std::to_string(passes[i].masks.size()) +
                                       " masks (needs exactly 1)");
     }
+    validate_clip_tracks(p, passes[i].clipping, n, at);
   }
   validate_keys(
       animation.camera.rotation, n, "animation.camera.rotation",
@@ -259,6 +302,16 @@ std::vector<Pass> animate_passes(std::span<const Pass> base, const Animation& an
       m.emission = interpolate(a.mask_emission, f, m.emission);
       m.absorption = interpolate(a.mask_absorption, f, m.absorption);
       m.reflection = interpolate(a.mask_reflection, f, m.reflection);
+    }
+    for (std::size_t j = 0; j < a.clip_planes.size() && j < p.clipping.planes.size(); ++j) {
+      ClipPlane& plane = p.clipping.planes[j];
+      plane.normal = interpolate(a.clip_planes[j].normal, f, plane.normal);
+      plane.offset = interpolate(a.clip_planes[j].offset, f, plane.offset);
+    }
+    for (std::size_t j = 0; j < a.clip_boxes.size() && j < p.clipping.boxes.size(); ++j) {
+      ClipBox& box = p.clipping.boxes[j];
+      box.center = interpolate(a.clip_boxes[j].center, f, box.center);
+      box.size = interpolate(a.clip_boxes[j].size, f, box.size);
     }
   }
   return out;

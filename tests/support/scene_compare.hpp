@@ -168,6 +168,43 @@ class SceneComparison {
         return false;
       }
     }
+    return same(x.clipping, y.clipping, path + ".clipping");
+  }
+
+  bool same(const Clipping& x, const Clipping& y, const std::string& path) {
+    if (x.planes.size() != y.planes.size()) return differ(path + ".planes", "counts differ");
+    if (x.boxes.size() != y.boxes.size()) return differ(path + ".boxes", "counts differ");
+    for (std::size_t i = 0; i < x.planes.size(); ++i) {
+      const std::string at = path + ".planes[" + std::to_string(i) + "]";
+      if (!same(x.planes[i].normal, y.planes[i].normal, at + ".normal") ||
+          !same(x.planes[i].offset, y.planes[i].offset, at + ".offset") ||
+          !same_value(x.planes[i].units, y.planes[i].units, at + ".units")) {
+        return false;
+      }
+    }
+    for (std::size_t i = 0; i < x.boxes.size(); ++i) {
+      const std::string at = path + ".boxes[" + std::to_string(i) + "]";
+      if (!same(x.boxes[i].center, y.boxes[i].center, at + ".center") ||
+          !same(x.boxes[i].size, y.boxes[i].size, at + ".size") ||
+          !same(x.boxes[i].rotation, y.boxes[i].rotation, at + ".rotation") ||
+          !same_value(x.boxes[i].units, y.boxes[i].units, at + ".units")) {
+        return false;
+      }
+    }
+    return true;
+  }
+
+  /// Clip tracks by index; an index missing from the shorter list keys nothing.
+  template <class Tracks, class Same>
+  bool same_tracks(const std::vector<Tracks>& x, const std::vector<Tracks>& y,
+                   const std::string& path, Same same_entry) {
+    const Tracks none{};
+    for (std::size_t i = 0; i < std::max(x.size(), y.size()); ++i) {
+      if (!same_entry(i < x.size() ? x[i] : none, i < y.size() ? y[i] : none,
+                      path + "[" + std::to_string(i) + "]")) {
+        return false;
+      }
+    }
     return true;
   }
 
@@ -190,7 +227,19 @@ class SceneComparison {
            same(x.opacity_threshold, y.opacity_threshold, path + ".opacity_threshold") &&
            same(x.mask_emission, y.mask_emission, path + ".mask_emission") &&
            same(x.mask_absorption, y.mask_absorption, path + ".mask_absorption") &&
-           same(x.mask_reflection, y.mask_reflection, path + ".mask_reflection");
+           same(x.mask_reflection, y.mask_reflection, path + ".mask_reflection") &&
+           same_tracks(x.clip_planes, y.clip_planes, path + ".clip_planes",
+                       [this](const PassAnimation::ClipPlaneTracks& a,
+                              const PassAnimation::ClipPlaneTracks& b, const std::string& at) {
+                         return same(a.normal, b.normal, at + ".normal") &&
+                                same(a.offset, b.offset, at + ".offset");
+                       }) &&
+           same_tracks(x.clip_boxes, y.clip_boxes, path + ".clip_boxes",
+                       [this](const PassAnimation::ClipBoxTracks& a,
+                              const PassAnimation::ClipBoxTracks& b, const std::string& at) {
+                         return same(a.center, b.center, at + ".center") &&
+                                same(a.size, b.size, at + ".size");
+                       });
   }
 
   bool same(const Animation& x, const Animation& y, const std::string& path) {
