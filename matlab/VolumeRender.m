@@ -49,6 +49,12 @@ classdef VolumeRender < handle
     %                          multipliers inside the mask (a fade without
     %                          changing Data: SPEC §13) [1]
     %     AllowNonFinite     - NaN/Inf voxels warn instead of failing [false]
+    %     ClipPlanes         - N x 4 clip planes [nx ny nz d] in world (x, y, z):
+    %                          keeps dot(n/|n|, x) >= d, the side n points to [none]
+    %     ClipBoxes          - N x 6 axis-aligned clip boxes [cx cy cz sx sy sz]
+    %                          (centre, edge lengths): keeps the inside [none]
+    %     ClipUnits          - 'box' (the box is [-b, b], b(1) = 1) or 'physical'
+    %                          (ElementSizeUm units from the centre) ['box']
     %
     %   VolumeRender methods:
     %     render               - render an image (H x W x 3 single)
@@ -140,6 +146,20 @@ classdef VolumeRender < handle
         MaskFactorReflection = 1.0;
         % AllowNonFinite  true: NaN/Inf voxels give a warning instead of an error.
         AllowNonFinite = false;
+
+        % ClipPlanes  N x 4, one clip plane [nx ny nz d] per row, in world (x, y, z) order
+        %   (not reversed like ElementSizeUm): keeps the points x with dot(n/|n|, x) >= d,
+        %   the side the normal points to; d = 0 cuts through the centre. Only the
+        %   intersection of all clip planes and boxes is rendered; samples outside it are
+        %   never taken (docs/clipping.md). zeros(0, 4) = none.
+        ClipPlanes = zeros(0, 4);
+        % ClipBoxes  N x 6, one axis-aligned clip box [cx cy cz sx sy sz] per row: centre
+        %   and edge lengths (each > 0) in world (x, y, z); keeps its inside. zeros(0, 6) = none.
+        ClipBoxes = zeros(0, 6);
+        % ClipUnits  Units of ClipPlanes and ClipBoxes: 'box' (world coordinates: the volume
+        %   spans [-1, 1] along x, centred on 0) or 'physical' (ElementSizeUm units, measured
+        %   from the volume's centre).
+        ClipUnits = 'box';
     end
 
     properties (SetAccess = private, Hidden = true)
@@ -492,6 +512,25 @@ classdef VolumeRender < handle
             this.MaskFactorReflection = VolumeRender.realScalar(v, 'MaskFactorReflection');
         end
 
+        function set.ClipPlanes(this, v)
+            v = VolumeRender.clipRows(v, 4, 'ClipPlanes');
+            volren_mex('check', 'ClipPlanes', v);   % the library's rules: normals not zero
+            this.ClipPlanes = v;
+        end
+
+        function set.ClipBoxes(this, v)
+            v = VolumeRender.clipRows(v, 6, 'ClipBoxes');
+            volren_mex('check', 'ClipBoxes', v);    % sizes > 0
+            this.ClipBoxes = v;
+        end
+
+        function set.ClipUnits(this, v)
+            if ~ischar(v) || ~any(strcmp(v, {'box', 'physical'}))
+                error('volren:invalidArgument', 'ClipUnits must be ''box'' or ''physical''');
+            end
+            this.ClipUnits = v;
+        end
+
         function set.AllowNonFinite(this, v)
             if ~(islogical(v) || isnumeric(v)) || ~isscalar(v) || ~isreal(v) || isnan(v)
                 error('volren:invalidArgument', 'AllowNonFinite must be true or false');
@@ -592,6 +631,9 @@ classdef VolumeRender < handle
                 cfg.lights = [fliplr(lights.Position), lights.Color];  % [z y x] -> (x, y, z)
             end
             cfg.allowNonFinite = double(this.AllowNonFinite);
+            cfg.clipPlanes = this.ClipPlanes;
+            cfg.clipBoxes = this.ClipBoxes;
+            cfg.clipUnits = this.ClipUnits;
             cfg.step = 0;
             if frames ~= size(rotations, 3)
                 error('volren:internal', 'VolumeRender: %d rotations for %d frames', ...
@@ -748,6 +790,19 @@ classdef VolumeRender < handle
             if ~(isnumeric(v) || islogical(v)) || ~isscalar(v) || ~isreal(v) || ~isfinite(v)
                 error('volren:invalidArgument', '%s must be a finite real scalar, got %s', ...
                       name, VolumeRender.describe(v));
+            end
+            v = double(v);
+        end
+
+        function v = clipRows(v, columns, name)
+            if isnumeric(v) && isempty(v)
+                v = zeros(0, columns);
+                return;
+            end
+            if ~isnumeric(v) || ~isreal(v) || ndims(v) ~= 2 || size(v, 2) ~= columns ...
+                    || any(~isfinite(v(:)))
+                error('volren:invalidArgument', '%s must be a finite real N x %d matrix, got %s', ...
+                      name, columns, VolumeRender.describe(v));
             end
             v = double(v);
         end

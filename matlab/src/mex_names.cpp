@@ -69,6 +69,38 @@ bool light_name(std::string_view argument, std::string& out) {
   return true;
 }
 
+// "passes[0].clipping.planes[k].normal" -> "ClipPlanes(k+1, 1:3)", ".offset" -> "(k+1, 4)";
+// "passes[0].clipping.boxes[k].center" -> "ClipBoxes(k+1, 1:3)", ".size" -> "(k+1, 4:6)".
+bool clip_name(std::string_view argument, std::string& out) {
+  for (const bool planes : {true, false}) {
+    const std::string_view prefix =
+        planes ? "passes[0].clipping.planes[" : "passes[0].clipping.boxes[";
+    if (argument.substr(0, prefix.size()) != prefix) continue;
+    std::size_t i = prefix.size();
+    std::size_t k = 0;
+    const std::size_t digits = i;
+    while (i < argument.size() && std::isdigit(static_cast<unsigned char>(argument[i]))) {
+      k = k * 10 + static_cast<std::size_t>(argument[i] - '0');
+      ++i;
+    }
+    if (i == digits || argument.substr(i, 2) != "].") return false;
+    const std::string_view field = argument.substr(i + 2);
+    const std::string row = std::to_string(k + 1);
+    if (planes && field == "normal")
+      out = "ClipPlanes(" + row + ", 1:3)";
+    else if (planes && field == "offset")
+      out = "ClipPlanes(" + row + ", 4)";
+    else if (!planes && field == "center")
+      out = "ClipBoxes(" + row + ", 1:3)";
+    else if (!planes && field == "size")
+      out = "ClipBoxes(" + row + ", 4:6)";
+    else
+      return false;
+    return true;
+  }
+  return false;
+}
+
 bool is_word_char(char c) {
   return std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '.' || c == '[' ||
          c == ']';
@@ -82,6 +114,7 @@ std::string property_name(const std::string& argument) {
   }
   std::string light;
   if (light_name(argument, light)) return light;
+  if (clip_name(argument, light)) return light;
   return argument;
 }
 

@@ -15,6 +15,7 @@
 #include "mex_names.hpp"
 #include "mex_state.hpp"
 #include "volren/camera.hpp"
+#include "volren/clipping.hpp"
 #include "volren/image.hpp"
 #include "volren/limits.hpp"
 #include "volren/pass.hpp"
@@ -152,6 +153,41 @@ void cmd_mem_info(const Call& c) {
 
 namespace {
 
+// Clip objects in world (x, y, z): `planes` N x 4 [nx ny nz d], `boxes` N x 6
+// [cx cy cz sx sy sz] (axis-aligned), both in `units` ('box' | 'physical'); [] for none. The
+// rules are the library's (volren::validate_clipping, at render or 'check').
+volren::Clipping clipping_of(const mxArray* planes, const mxArray* boxes,
+                             const std::string& units_name) {
+  volren::Clipping c;
+  const volren::ClipUnits units = volren::parse_clip_units(units_name, "ClipUnits");
+  const auto rows = [](const mxArray* a, std::size_t columns, const char* name) {
+    std::vector<double> v;
+    if (a == nullptr || mxIsEmpty(a)) return v;
+    v = finite_values(a, name, mxGetNumberOfElements(a));
+    if (mxGetNumberOfDimensions(a) != 2 || mxGetN(a) != columns) {
+      invalid(name, "must be N x " + std::to_string(columns) + ", got " + class_of(a));
+    }
+    return v;
+  };
+  const std::vector<double> p = rows(planes, 4, "ClipPlanes");
+  const std::size_t np = p.empty() ? 0 : mxGetM(planes);
+  for (std::size_t i = 0; i < np; ++i) {
+    const auto at = [&](std::size_t col) { return static_cast<float>(p[i + col * np]); };
+    c.planes.push_back({{at(0), at(1), at(2)}, at(3), units});
+  }
+  const std::vector<double> b = rows(boxes, 6, "ClipBoxes");
+  const std::size_t nb = b.empty() ? 0 : mxGetM(boxes);
+  for (std::size_t i = 0; i < nb; ++i) {
+    const auto at = [&](std::size_t col) { return static_cast<float>(b[i + col * nb]); };
+    volren::ClipBox box;
+    box.center = {at(0), at(1), at(2)};
+    box.size = {at(3), at(4), at(5)};
+    box.units = units;
+    c.boxes.push_back(box);
+  }
+  return c;
+}
+
 // volren_mex('render', handle, cfg, ids, versions, data1, ..., dataK)
 //   -> rgb (H x W x 3 [x n] single) [, alpha (H x W [x n] single)]
 // cfg (built by VolumeRender.m; world conventions already applied there):
@@ -161,7 +197,8 @@ namespace {
 //   gradientX, gradientY, gradientZ, illumination, mask (volume indices, 0 = none),
 //   maskThreshold, allowNonFinite, step (0 = the SPEC §4 default); optional: gradient
 //   ('on_the_fly' | 'on_the_fly_original', default 'on_the_fly'), windows (1 x K cell, one per
-//   data array: [] for none, [lo hi] or 'auto'; Volume::set_window, SPEC §1).
+//   data array: [] for none, [lo hi] or 'auto'; Volume::set_window, SPEC §1), clipPlanes,
+//   clipBoxes, clipUnits (clipping_of; default none).
 void render_call(const Call& c) {
   c.outputs(2);
   RendererState& rs = renderer_for(c.at(0, "handle"));
@@ -241,6 +278,12 @@ void render_call(const Call& c) {
   pass.allow_nonfinite = scalar(field(cfg, "allowNonFinite", "cfg"), "AllowNonFinite") != 0;
   if (const mxArray* g = mxGetField(cfg, 0, "gradient")) {
     pass.gradient_mode = volren::parse_gradient_mode(text(g, "cfg.gradient"), "cfg.gradient");
+  }
+
+  {
+    const mxArray* units = mxGetField(cfg, 0, "clipUnits");
+    pass.clipping = clipping_of(mxGetField(cfg, 0, "clipPlanes"), mxGetField(cfg, 0, "clipBoxes"),
+                                units ? text(units, "ClipUnits") : std::string("box"));
   }
 
   const mxArray* lights_arg = field(cfg, "lights", "cfg");
@@ -366,13 +409,21 @@ void cmd_render(const Call& c) {
 // volren_mex('check', property, value): the library's rule for one camera property of
 // VolumeRender, for its set methods (an assignment fails at once, as render() would):
 // 'FocalLength', 'DistanceToObject', 'CameraXOffset' (a finite scalar) or 'RotationMatrix'
-// (3x3). Errors name the property.
+// (3x3); or for its clip objects: 'ClipPlanes' (N x 4) or 'ClipBoxes' (N x 6). Errors name the
+// property.
 void cmd_check(const Call& c) {
   c.inputs(2);
   c.outputs(0);
   const std::string property = text(c.at(0, "property"), "property");
   const mxArray* value = c.at(1, "value");
   try {
+    if (property == "ClipPlanes" || property == "ClipBoxes") {
+      const bool planes = property == "ClipPlanes";
+      volren::validate_clipping(
+          clipping_of(planes ? value : nullptr, planes ? nullptr : value, "box"),
+          "passes[0].clipping");
+      return;
+    }
     volren::Camera camera;
     if (property == "FocalLength") {
       camera.focal_length = static_cast<float>(scalar(value, property));

@@ -30,6 +30,8 @@ function run_example(file, data, outdir)
                 expected(end + 1, :) = {sprintf('rotation_%d.png', k), image}; %#ok<AGROW>
             end
             if mp4, expected(end + 1, :) = {'zebrafish.mp4', []}; end
+        case 'example_clip'
+            expected = {'clip_plane.png', image; 'clip_box.png', image};
         case 'example_stereo'
             expected = {'stereo_anaglyph.png', image; ...
                         'stereo_side_by_side.png', [image(1), 2 * image(2)]};
