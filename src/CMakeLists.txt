@@ -9,6 +9,7 @@
 add_library(volren STATIC
   model/animation.cpp
   model/camera.cpp
+  model/clipping.cpp
   model/echo.cpp
   model/error.cpp
   model/illumination.cpp
@@ -31,6 +32,7 @@ add_library(volren STATIC
   io/raw.cpp
   io/scene.cpp
   io/scene_camera.cpp
+  io/scene_clipping.cpp
   io/scene_file.cpp
   io/scene_writer.cpp
   io/json_text.cpp
