@@ -15,6 +15,7 @@ add_library(volren STATIC
   model/image_ops.cpp
   model/limits.cpp
   model/mask.cpp
+  model/render_mode.cpp
   model/math.cpp
   model/phantom.cpp
   model/volume.cpp

@@ -9,6 +9,7 @@
 
 #include "volren/light.hpp"
 #include "volren/math.hpp"
+#include "volren/render_mode.hpp"
 #include "volren/volume.hpp"
 
 namespace volren {
@@ -110,6 +111,15 @@ struct Pass {
   /// NaN/Inf voxels: false = error, true = warning with the count (they are
   /// then sampled as they are and may spread to pixels).
   bool allow_nonfinite = false;
+
+  // Rendering mode (docs/modes.md).
+  /// What the pass writes into a pixel; composite = SPEC §6.
+  RenderMode mode = RenderMode::composite;
+  /// isosurface: the level of the value u = f_e * E(q) whose first crossing along the ray is
+  /// drawn. Finite.
+  float iso_level = 0.5f;
+  /// attenuated_mip: lambda >= 0, per unit of (clamped) value per x-voxel length of E.
+  float attenuation = 1.0f;
 
   bool has_precomputed_gradient() const {
     return gradient_x.has_value() && gradient_y.has_value() && gradient_z.has_value();

@@ -19,6 +19,7 @@
 #include "volren/movie.hpp"
 #include "volren/pass.hpp"
 #include "volren/phantom.hpp"
+#include "volren/render_mode.hpp"
 #include "volren/renderer.hpp"
 #include "volren/scene.hpp"
 #include "volren/stereo.hpp"

@@ -76,7 +76,26 @@ struct PassParams {
   MaskParams mask;
   bool precomputed_gradient;  ///< sample Gx, Gy, Gz instead of central differences
   bool illuminate;            ///< an illumination table and at least one light exist
+
+  // Rendering mode (core/render_mode.hpp, docs/modes.md).
+  int mode;         ///< kModeComposite ... kModeIsosurface (volren::RenderMode's order)
+  float iso_level;  ///< isosurface level of the value u
+  /// attenuated_mip: lambda * Delta / delta_x, what each sample's clamped value adds to the
+  /// exponent of the samples behind it (delta_x = 2 / n_x, E's voxel length along x).
+  float attenuation_per_sample;
+  /// Bounds of every sample's value u (from E's window or type and the factors; +-inf when
+  /// unknown): a MIP stops once it reaches value_hi, a MinIP once it reaches value_lo.
+  float value_lo;
+  float value_hi;
 };
+
+/// PassParams::mode codes, in volren::RenderMode's order.
+constexpr int kModeComposite = 0;
+constexpr int kModeMip = 1;
+constexpr int kModeMinip = 2;
+constexpr int kModeAverage = 3;
+constexpr int kModeAttenuatedMip = 4;
+constexpr int kModeIsosurface = 5;
 
 static_assert(std::is_trivially_copyable_v<CameraParams>);
 static_assert(std::is_trivially_copyable_v<PassParams>);

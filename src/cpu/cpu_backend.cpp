@@ -9,6 +9,7 @@
 
 #include "core/empty_space.hpp"
 #include "core/integrator.hpp"
+#include "core/render_mode.hpp"
 #include "core/sampler.hpp"
 #include "cpu/thread_pool.hpp"
 #include "render/backend.hpp"
@@ -28,7 +29,7 @@ VOLREN_HD_INLINE void render_tile(const core::PassParams& params, const Sampler&
   for (int y = y0; y < y1; ++y) {
     for (int x = x0; x < x1; ++x) {
       const core::Rgba c =
-          core::integrate_ray(params, sampler, core::camera_ray(cam, x, y), iterator);
+          core::integrate_pass(params, sampler, core::camera_ray(cam, x, y), iterator);
       float* px = out.pixel(x, y);
       px[0] += c.r;
       px[1] += c.g;
@@ -116,13 +117,17 @@ class CpuBackend final : public BackendImpl {
     for (const PreparedPass& pp : scene.passes) {
       core::PassParams params = pp.params;
       params.lights = pp.lights.data();
-      const core::OccupancyData& occupancy = occupancy_for(*pp.pass->absorption, used);
-      const core::UniformRuns runs = uniform_runs_
-                                         ? core::uniform_runs_for(*pp.pass, params, core::kCellVoxels)
-                                         : core::UniformRuns{};
-      const core::SkipWithRuns iterator =
+      // The composite skips cells of A that are all 0, the other modes cells of E.
+      const Volume& skipped = core::skip_volume(*pp.pass);
+      const core::OccupancyData& occupancy = occupancy_for(skipped, used);
+      const core::UniformRuns runs =
+          uniform_runs_ && pp.pass->mode == RenderMode::composite
+              ? core::uniform_runs_for(*pp.pass, params, core::kCellVoxels)
+              : core::UniformRuns{};
+      core::SkipWithRuns iterator =
           core::skip_with_runs(occupancy.view(), params.box_half, runs.emission,
-                               runs.emission_constant, sample_window_of(*pp.pass->absorption));
+                               runs.emission_constant, sample_window_of(skipped));
+      if (!core::may_skip_empty_cells(*pp.pass)) iterator.skip_empty = false;
       switch (pp.pass->emission->type()) {
         case SampleType::float32:
           render_pass(scene, params, make_sampler<float>(*pp.pass), iterator, out);
@@ -175,8 +180,8 @@ class CpuBackend final : public BackendImpl {
     });
   }
 
-  /// The occupancy grid of `absorption` at its current version, built at most
-  /// once per version and moved into `used`.
+  /// The occupancy grid of `absorption` (the volume a pass skips over) at its
+  /// current version, built at most once per version and moved into `used`.
   const core::OccupancyData& occupancy_for(const Volume& absorption,
                                            std::map<std::uint64_t, core::OccupancyData>& used) {
     if (auto it = used.find(absorption.id()); it != used.end()) return it->second;

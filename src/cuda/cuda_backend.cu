@@ -19,6 +19,7 @@
 
 #include "render/backend.hpp"
 #include "core/integrator.hpp"
+#include "core/render_mode.hpp"
 #include "render/occupancy_grid.hpp"
 #include "core/ray.hpp"
 #include "cuda/cuda_backend.hpp"
@@ -120,8 +121,10 @@ __device__ __forceinline__ void store_pixel(float4* out, std::size_t i, const co
 /// composites them. `next_task` counts the tasks handed out; it starts at 0.
 /// `Iterator` is core::SkipEmptySpace (exact empty-space skipping over the
 /// absorption volume's occupancy grid), core::SkipWithRuns (the same, with
-/// uniform cells composited in closed form) or core::AllSamples.
-template <class Iterator>
+/// uniform cells composited in closed form) or core::AllSamples. With kModes
+/// the pass is in a mode other than composite (core::integrate_mode, one
+/// segment per ray); the composite instances compile as they did without modes.
+template <class Iterator, bool kModes = false>
 __global__ void __launch_bounds__(kBlockThreads, VOLREN_CUDA_MIN_BLOCKS)
     render_pass_kernel(core::PassParams params, TextureSampler sampler, core::CameraParams camera,
                        float4* out, bool accumulate, Iterator iterator, unsigned int* next_task,
@@ -141,11 +144,16 @@ __global__ void __launch_bounds__(kBlockThreads, VOLREN_CUDA_MIN_BLOCKS)
     const int py = static_cast<int>((at.tile / tiles_x) * kTaskY + lane / kTaskX);
     if (px < camera.width && py < camera.height) {
       const core::Ray ray = core::camera_ray(camera, px, py);
-      const core::RaySamples span = core::ray_samples(params, ray);
-      const int k_begin = core::segment_begin(span.count, at.segment, segments);
-      const int k_end = core::segment_begin(span.count, at.segment + 1, segments);
-      const core::Rgba c = core::integrate_samples(params, sampler, ray, span, k_begin, k_end,
-                                                   core::Rgba{}, iterator);
+      core::Rgba c;
+      if constexpr (kModes) {
+        c = core::integrate_mode(params, sampler, ray, iterator);
+      } else {
+        const core::RaySamples span = core::ray_samples(params, ray);
+        const int k_begin = core::segment_begin(span.count, at.segment, segments);
+        const int k_end = core::segment_begin(span.count, at.segment + 1, segments);
+        c = core::integrate_samples(params, sampler, ray, span, k_begin, k_end, core::Rgba{},
+                                    iterator);
+      }
       const std::size_t i = static_cast<std::size_t>(py) * camera.width + px;
       if (segments > 1) {
         segment_out[static_cast<std::size_t>(at.segment) * pixels + i] =
@@ -186,9 +194,11 @@ __global__ void __launch_bounds__(kBlockThreads)
 /// (bench/RESULTS.md): rays that can be longer than kSegmentSamples samples
 /// are cut into parts that different warps integrate at once, as far as
 /// kAutoSegments and `buffer_bytes` allow. `forced` > 0 (from
-/// VOLREN_CUDA_SEGMENTS) overrides the choice up to kMaxSegments.
+/// VOLREN_CUDA_SEGMENTS) overrides the choice up to kMaxSegments. Passes in a
+/// mode other than composite take one segment: their rays are integrated whole.
 int segments_for(const core::PassParams& p, std::size_t pixels, std::size_t buffer_bytes,
                  int forced) {
+  if (p.mode != core::kModeComposite) return 1;
   const std::size_t fit = std::max<std::size_t>(1, buffer_bytes / (pixels * sizeof(float4)));
   int wanted = 1;
   if (forced > 0) {
@@ -270,13 +280,19 @@ class CudaBackend final : public detail::BackendImpl {
     }
     max_dimension_ = kMaxImageDimension;
     // The persistent grid: as many blocks as can be resident at once.
-    int blocks_skip = 0, blocks_runs = 0, blocks_all = 0;
+    int blocks_skip = 0, blocks_runs = 0, blocks_all = 0, blocks_mode_skip = 0, blocks_mode_all = 0;
     VOLREN_CUDA_CHECK(cudaOccupancyMaxActiveBlocksPerMultiprocessor(
         &blocks_skip, render_pass_kernel<core::SkipEmptySpace>, kBlockThreads, 0));
     VOLREN_CUDA_CHECK(cudaOccupancyMaxActiveBlocksPerMultiprocessor(
         &blocks_runs, render_pass_kernel<core::SkipWithRuns>, kBlockThreads, 0));
     VOLREN_CUDA_CHECK(cudaOccupancyMaxActiveBlocksPerMultiprocessor(
         &blocks_all, render_pass_kernel<core::AllSamples>, kBlockThreads, 0));
+    VOLREN_CUDA_CHECK(cudaOccupancyMaxActiveBlocksPerMultiprocessor(
+        &blocks_mode_skip, render_pass_kernel<core::SkipEmptySpace, true>, kBlockThreads, 0));
+    VOLREN_CUDA_CHECK(cudaOccupancyMaxActiveBlocksPerMultiprocessor(
+        &blocks_mode_all, render_pass_kernel<core::AllSamples, true>, kBlockThreads, 0));
+    grid_mode_skip_ = std::max(1, blocks_mode_skip) * prop.multiProcessorCount;
+    grid_mode_all_ = std::max(1, blocks_mode_all) * prop.multiProcessorCount;
     grid_skip_ = std::max(1, blocks_skip) * prop.multiProcessorCount;
     grid_runs_ = std::max(1, blocks_runs) * prop.multiProcessorCount;
     grid_all_ = std::max(1, blocks_all) * prop.multiProcessorCount;
@@ -346,7 +362,7 @@ class CudaBackend final : public detail::BackendImpl {
     std::size_t occupancy_bytes = 0;
     if (skip_empty_space_) {
       for (const detail::PreparedPass& p : scene.passes) {
-        const Volume& a = *p.pass->absorption;
+        const Volume& a = core::skip_volume(*p.pass);
         if (!a.is_constant() && occupancy_.find(a.id()) == occupancy_.end()) {
           occupancy_bytes += DeviceOccupancy::bytes_for(a.dims(), uniform_runs_);
         }
@@ -402,12 +418,15 @@ class CudaBackend final : public detail::BackendImpl {
       params.light_count = static_cast<int>(p.lights.size());
       light_offset += p.lights.size();
       const TextureSampler sampler = make_sampler(p);
-      const Volume& absorption = *p.pass->absorption;
+      // The composite skips cells of A that are all 0, the other modes cells of E.
+      const bool composite = p.pass->mode == RenderMode::composite;
+      const Volume& absorption = core::skip_volume(*p.pass);
       const auto occ = occupancy_.find(absorption.id());
-      const bool skip = skip_empty_space_ && !absorption.is_constant() && occ != occupancy_.end();
+      const bool skip = skip_empty_space_ && !absorption.is_constant() && occ != occupancy_.end() &&
+                        core::may_skip_empty_cells(*p.pass);
       const core::SampleWindow absorption_window = detail::sample_window_of(absorption);
       const core::UniformRuns runs =
-          skip && uniform_runs_
+          skip && uniform_runs_ && composite
               ? core::uniform_runs_for(*p.pass, params, DeviceOccupancy::kCellVoxels)
               : core::UniformRuns{};
       const core::OccupancyGrid grid = skip ? occ->second.grid() : core::OccupancyGrid{};
@@ -435,7 +454,26 @@ class CudaBackend final : public detail::BackendImpl {
           VOLREN_CUDA_CHECK_LAUNCH("combine_segments_kernel");
         }
       };
-      if (!skip) {
+      // The other modes: one segment per ray (segments_for), the kModes kernel.
+      auto launch_modes = [&](auto iterator, int grid_blocks) {
+        for (unsigned int begin = 0; begin < tiles; begin += tasks_per_launch_, ++counter) {
+          const unsigned int end = std::min(tiles, begin + tasks_per_launch_);
+          const unsigned int wanted = (end - begin + kBlockThreads / 32 - 1) / (kBlockThreads / 32);
+          const unsigned int blocks = std::min(wanted, static_cast<unsigned int>(grid_blocks));
+          render_pass_kernel<decltype(iterator), true><<<blocks, kBlockThreads, 0, stream_>>>(
+              params, sampler, scene.camera, output_.data(), i > 0, iterator, counter, begin, end,
+              1, segment_out_.data());
+          VOLREN_CUDA_CHECK_LAUNCH("render_pass_kernel");
+        }
+      };
+      if (!composite) {
+        if (skip) {
+          launch_modes(core::skip_empty_space(grid, params.box_half, absorption_window),
+                       grid_mode_skip_);
+        } else {
+          launch_modes(core::AllSamples{}, grid_mode_all_);
+        }
+      } else if (!skip) {
         launch(core::AllSamples{}, grid_all_);
       } else if (runs.emission != core::UniformEmission::off) {
         launch(core::skip_with_runs(grid, params.box_half, runs.emission, runs.emission_constant,
@@ -509,7 +547,7 @@ class CudaBackend final : public detail::BackendImpl {
     if (!skip_empty_space_) return;
     std::map<std::uint64_t, bool> used;
     for (const detail::PreparedPass& p : scene.passes) {
-      const Volume& a = *p.pass->absorption;
+      const Volume& a = core::skip_volume(*p.pass);
       if (a.is_constant()) continue;
       used[a.id()] = true;
       occupancy_[a.id()].build(a.id(), a.version(), cache_->array(a.id()), a.dims(), uniform_runs_,
@@ -591,7 +629,7 @@ class CudaBackend final : public detail::BackendImpl {
     return s;
   }
 
-  std::map<std::uint64_t, DeviceOccupancy> occupancy_;  ///< by absorption volume id
+  std::map<std::uint64_t, DeviceOccupancy> occupancy_;  ///< by id of core::skip_volume
   bool skip_empty_space_ = true;
   bool uniform_runs_ = false;  ///< closed-form runs through uniform cells (VOLREN_CUDA_UNIFORM_RUNS)
   int device_;
@@ -609,6 +647,8 @@ class CudaBackend final : public detail::BackendImpl {
   int grid_skip_ = 1;                         ///< resident blocks of the kernel instances
   int grid_runs_ = 1;
   int grid_all_ = 1;
+  int grid_mode_skip_ = 1;  ///< the same for the kernels of the other modes
+  int grid_mode_all_ = 1;
   unsigned int tasks_per_launch_ = 0xffffffffu / 2;
   std::vector<Light> host_lights_;
   detail::CudaFrameTimings timings_;

@@ -343,6 +343,23 @@ void check_finite_voxels(const Pass& pass, const json& j, const std::string& pat
   }
 }
 
+/// The rendering mode keys of a pass (docs/modes.md): "mode", "iso_level", "attenuation".
+void parse_pass_mode(const json& j, const std::string& path, Pass& pass) {
+  if (const json* v = find(j, "mode")) {
+    const std::string at = member(path, "mode");
+    if (!v->is_string()) fail(at, "expected a mode name (a string), " + got(*v));
+    pass.mode = parse_render_mode(v->get<std::string>(), at);
+  }
+  if (const json* v = find(j, "iso_level")) {
+    pass.iso_level = json_fields::finite_float(*v, member(path, "iso_level"));
+  }
+  if (const json* v = find(j, "attenuation")) {
+    const std::string at = member(path, "attenuation");
+    pass.attenuation = json_fields::finite_float(*v, at);
+    if (!(pass.attenuation >= 0.0f)) fail(at, "must be >= 0, got " + echo(*v));
+  }
+}
+
 Pass parse_pass(const json& j, const std::string& path,
                 const std::map<std::string, Volume>& volumes,
                 const std::vector<Light>& scene_lights, const std::map<std::string, Mask>& masks) {
@@ -350,7 +367,7 @@ Pass parse_pass(const json& j, const std::string& path,
   check_keys(j, path,
              {"emission", "absorption", "reflection", "illumination", "factors", "color",
               "opacity_threshold", "element_size", "gradient", "step", "lights", "mask",
-              "allow_nonfinite"});
+              "allow_nonfinite", "mode", "iso_level", "attenuation"});
   Pass pass;
   pass.emission = volume_ref(require(j, path, "emission"), member(path, "emission"), volumes);
   pass.absorption = volume_ref(require(j, path, "absorption"), member(path, "absorption"), volumes);
@@ -410,6 +427,7 @@ Pass parse_pass(const json& j, const std::string& path,
   if (const json* v = find(j, "allow_nonfinite")) {
     pass.allow_nonfinite = json_fields::boolean(*v, member(path, "allow_nonfinite"));
   }
+  parse_pass_mode(j, path, pass);
   check_finite_voxels(pass, j, path, volumes);
   return pass;
 }

@@ -496,6 +496,16 @@ class Writer {
       o.add("mask", std::move(m));
     }
     if (p.allow_nonfinite) o.add("allow_nonfinite", boolean(true));
+    // Rendering mode: each key where it is not the default or its mode uses it.
+    if (p.mode != RenderMode::composite) {
+      o.add("mode", Value::scalar(std::string("\"") + to_string(p.mode) + "\""));
+    }
+    if (p.mode == RenderMode::isosurface || p.iso_level != Pass{}.iso_level) {
+      o.add("iso_level", num(p.iso_level, member(path, "iso_level")));
+    }
+    if (p.mode == RenderMode::attenuated_mip || p.attenuation != Pass{}.attenuation) {
+      o.add("attenuation", num(p.attenuation, member(path, "attenuation")));
+    }
     return o;
   }
 

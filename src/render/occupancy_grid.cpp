@@ -160,4 +160,12 @@ UniformRuns uniform_runs_for(const Pass& pass, const PassParams& params, int cel
   return runs;
 }
 
+const Volume& skip_volume(const Pass& pass) {
+  return pass.mode == RenderMode::composite ? *pass.absorption : *pass.emission;
+}
+
+bool may_skip_empty_cells(const Pass& pass) {
+  return !(pass.mode == RenderMode::isosurface && !(pass.iso_level > 0.0f));
+}
+
 }  // namespace volren::core

@@ -45,4 +45,13 @@ struct UniformRuns {
 };
 UniformRuns uniform_runs_for(const Pass& pass, const PassParams& params, int cell_voxels);
 
+/// The volume whose occupancy grid a pass's samples are skipped over: the absorption volume for
+/// the composite (a sample with a = 0 adds nothing), the emission volume for the other modes
+/// (a sample with E = 0 has the value u = 0, which core/render_mode.hpp folds in).
+const Volume& skip_volume(const Pass& pass);
+
+/// Whether skipping the empty cells of skip_volume(pass) is exact for the pass's mode: always,
+/// except for an isosurface whose level is <= 0 (a value 0 would be a crossing there).
+bool may_skip_empty_cells(const Pass& pass);
+
 }  // namespace volren::core

@@ -114,6 +114,59 @@ void warn_extent_mismatch(std::span<const Pass> passes, const std::function<void
   }
 }
 
+// Pass::mode and its parameters (docs/modes.md).
+void check_mode(const Pass& pass, const std::string& at) {
+  if (static_cast<int>(pass.mode) > static_cast<int>(RenderMode::isosurface)) {
+    fail(at + ".mode",
+         "is not a rendering mode (code " + std::to_string(static_cast<int>(pass.mode)) + ")");
+  }
+  require_finite(pass.iso_level, at + ".iso_level");
+  if (!std::isfinite(pass.attenuation) || !(pass.attenuation >= 0.0f)) {
+    fail(at + ".attenuation", "must be finite and >= 0, got " + str(pass.attenuation));
+  }
+}
+
+// The range every sample's value u = f * E(q) lies in, f the pass's emission factor or that
+// times the mask's: trilinear samples lie within the voxels' range, which a window maps into
+// [0, 1] and an integer type bounds; float volumes without a window are unbounded.
+void value_bounds(const Pass& pass, float& lo, float& hi) {
+  const Volume& e = *pass.emission;
+  double v_lo = 0.0, v_hi = 1.0;
+  if (!e.effective_window()) {
+    switch (e.type()) {
+      case SampleType::uint8:
+        v_hi = 255.0;
+        break;
+      case SampleType::uint16:
+        v_hi = 65535.0;
+        break;
+      case SampleType::float32:
+        v_lo = -HUGE_VAL;
+        v_hi = HUGE_VAL;
+        break;
+    }
+  }
+  double u_lo = HUGE_VAL, u_hi = -HUGE_VAL;
+  const auto add = [&](double f) {
+    const double a = f == 0.0 ? 0.0 : f * v_lo, b = f == 0.0 ? 0.0 : f * v_hi;
+    u_lo = std::min({u_lo, a, b});
+    u_hi = std::max({u_hi, a, b});
+  };
+  add(pass.factors.emission);
+  if (!pass.masks.empty()) add(double(pass.factors.emission) * pass.masks.front().factors.emission);
+  lo = static_cast<float>(u_lo);
+  hi = static_cast<float>(u_hi);
+}
+
+void set_mode_params(const Pass& pass, core::PassParams& p) {
+  p.mode = static_cast<int>(pass.mode);
+  p.iso_level = pass.iso_level;
+  // delta_x = 2 / n_x: the box's x extent is 2 (SPEC §2).
+  p.attenuation_per_sample = static_cast<float>(double(pass.attenuation) * p.step *
+                                                static_cast<double>(pass.emission->dims().x) / 2.0);
+  value_bounds(pass, p.value_lo, p.value_hi);
+}
+
 }  // namespace
 
 PreparedScene prepare_scene(std::span<const Pass> passes, const Camera& camera, int width,
@@ -191,8 +244,11 @@ PreparedScene prepare_scene(std::span<const Pass> passes, const Camera& camera, 
       warn({"negative_absorption",
             at + ".factors.absorption: is negative (" + str(pass.factors.absorption) + ")"});
     }
-    const bool illuminate = pass.illumination.has_value() && !pass.lights.empty();
-    if (!illuminate) {
+    check_mode(pass, at);
+    // Only the composite and the isosurface draw reflected light.
+    const bool lit_mode = pass.mode == RenderMode::composite || pass.mode == RenderMode::isosurface;
+    const bool illuminate = lit_mode && pass.illumination.has_value() && !pass.lights.empty();
+    if (lit_mode && !illuminate) {
       warn({"no_reflected_light",
             at + ": no illumination table or no lights, so no reflected light is rendered"});
     }
@@ -280,6 +336,7 @@ PreparedScene prepare_scene(std::span<const Pass> passes, const Camera& camera, 
     p.mask = mask;
     p.precomputed_gradient = pass.has_precomputed_gradient();
     p.illuminate = illuminate;
+    set_mode_params(pass, p);
     scene.passes.push_back(std::move(pp));
   }
   warn_extent_mismatch(passes, warn);
