@@ -6,6 +6,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <iostream>
 #include <limits>
@@ -45,6 +46,8 @@ struct RenderCommand::Args {
   std::string frames;  ///< "A:B", half-open, 0-based
   std::optional<int> frame;
   std::string variant;
+  std::string mode;  ///< --mode: every pass's rendering mode
+  std::optional<float> iso_level;
 };
 
 namespace {
@@ -119,6 +122,22 @@ std::string kept_text(const volren::RenderFileReport& r, const fs::path& out) {
   }
   if (!r.removed.empty()) text += "; " + removed_text(r);
   return text;
+}
+
+/// --mode and --iso-level replace every pass's rendering mode and isosurface level
+/// (docs/modes.md).
+template <class Args>
+void apply_mode_flags(const Args& args, volren::Scene& scene) {
+  std::optional<volren::RenderMode> mode;
+  if (!args.mode.empty()) mode = volren::parse_render_mode(args.mode, "--mode");
+  if (args.iso_level && !std::isfinite(*args.iso_level)) {
+    throw Error(ErrorCategory::invalid_argument, "--iso-level",
+                "must be finite, got " + std::to_string(*args.iso_level));
+  }
+  for (volren::Pass& pass : scene.passes) {
+    if (mode) pass.mode = *mode;
+    if (args.iso_level) pass.iso_level = *args.iso_level;
+  }
 }
 
 /// --view, --azimuth/--elevation, --eye/--up and --distance replace the scene's camera
@@ -262,6 +281,11 @@ RenderCommand::RenderCommand(CLI::App& app) : args_(std::make_unique<Args>()) {
                        "Apply the scene's \"variants\".NAME (a JSON merge patch) before parsing; "
                        "default: \"cuda\" when rendering on CUDA and the scene has it; \"none\" "
                        "applies none");
+  command_->add_option("--mode", a.mode,
+                       "Rendering mode of every pass: composite | mip | minip | average | "
+                       "attenuated_mip | isosurface (overrides the scene; docs/modes.md)");
+  command_->add_option("--iso-level", a.iso_level,
+                       "Isosurface level of every pass's value f_e * E (overrides the scene)");
   command_->add_flag("-v,--verbose", a.verbose,
                      "Print backend, device, image size and render time to stderr");
   command_->add_flag("-q,--quiet", a.quiet,
@@ -322,6 +346,7 @@ int RenderCommand::run() const {
                 "\"image\": {\"width\": W, \"height\": H})");
   }
   apply_camera_flags(args, scene);
+  apply_mode_flags(args, scene);
 
   const bool defaulted = args.output.empty();
   const fs::path out =
