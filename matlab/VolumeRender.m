@@ -49,6 +49,14 @@ classdef VolumeRender < handle
     %                          multipliers inside the mask (a fade without
     %                          changing Data: SPEC §13) [1]
     %     AllowNonFinite     - NaN/Inf voxels warn instead of failing [false]
+    %     RenderingStyle     - what each ray shows, volshow's names where they exist:
+    %                          'VolumeRendering' (emission-absorption, SPEC),
+    %                          'MaximumIntensityProjection', 'MinimumIntensityProjection',
+    %                          'AverageIntensity', 'AttenuatedMaximumIntensityProjection',
+    %                          'Isosurface' ['VolumeRendering'] (docs/modes.md)
+    %     IsosurfaceValue    - 'Isosurface': level of FactorEmission * VolumeEmission [0.5]
+    %     Attenuation        - 'AttenuatedMaximumIntensityProjection': attenuation per
+    %                          unit of value per voxel length [1]
     %
     %   VolumeRender methods:
     %     render               - render an image (H x W x 3 single)
@@ -140,6 +148,23 @@ classdef VolumeRender < handle
         MaskFactorReflection = 1.0;
         % AllowNonFinite  true: NaN/Inf voxels give a warning instead of an error.
         AllowNonFinite = false;
+
+        % RenderingStyle  What each ray shows (docs/modes.md), with value u =
+        %   FactorEmission * VolumeEmission (MaskFactorEmission inside the mask):
+        %   'VolumeRendering'                      emission-absorption compositing (SPEC)
+        %   'MaximumIntensityProjection'           the largest u along the ray, times Color
+        %   'MinimumIntensityProjection'           the smallest u along the ray, times Color
+        %   'AverageIntensity'                     the mean u along the ray, times Color
+        %   'AttenuatedMaximumIntensityProjection' the MIP with each sample dimmed by
+        %                                          exp(-Attenuation * the values in front)
+        %   'Isosurface'                           the first crossing of IsosurfaceValue,
+        %                                          lit by LightSources (flat without)
+        RenderingStyle = 'VolumeRendering';
+        % IsosurfaceValue  Level of u drawn by RenderingStyle 'Isosurface' (finite).
+        IsosurfaceValue = 0.5;
+        % Attenuation  >= 0; how fast 'AttenuatedMaximumIntensityProjection' dims samples
+        %   behind bright ones (per unit of value per voxel length; 0 = the plain MIP).
+        Attenuation = 1.0;
     end
 
     properties (SetAccess = private, Hidden = true)
@@ -499,6 +524,23 @@ classdef VolumeRender < handle
             this.AllowNonFinite = logical(v);
         end
 
+        function set.RenderingStyle(this, v)
+            VolumeRender.modeName(v);  % errors for a name that is not a style
+            this.RenderingStyle = char(v);
+        end
+
+        function set.IsosurfaceValue(this, v)
+            this.IsosurfaceValue = VolumeRender.realScalar(v, 'IsosurfaceValue');
+        end
+
+        function set.Attenuation(this, v)
+            v = VolumeRender.realScalar(v, 'Attenuation');
+            if ~(v >= 0)
+                error('volren:invalidArgument', 'Attenuation must be >= 0, got %g', v);
+            end
+            this.Attenuation = v;
+        end
+
         function set.Backend(this, v)
             if ~ischar(v) || ~any(strcmp(v, {'auto', 'cuda', 'cpu'}))
                 error('volren:invalidArgument', 'Backend must be ''auto'', ''cuda'' or ''cpu''');
@@ -592,11 +634,33 @@ classdef VolumeRender < handle
                 cfg.lights = [fliplr(lights.Position), lights.Color];  % [z y x] -> (x, y, z)
             end
             cfg.allowNonFinite = double(this.AllowNonFinite);
+            cfg.mode = VolumeRender.modeName(this.RenderingStyle);
+            cfg.isoLevel = this.IsosurfaceValue;
+            cfg.attenuation = this.Attenuation;
             cfg.step = 0;
             if frames ~= size(rotations, 3)
                 error('volren:internal', 'VolumeRender: %d rotations for %d frames', ...
                       size(rotations, 3), frames);
             end
+        end
+    end
+
+    methods (Static, Access = private)
+        function name = modeName(style)
+            % modeName  The library's mode name (docs/modes.md) of a RenderingStyle.
+            styles = {'VolumeRendering', 'MaximumIntensityProjection', ...
+                      'MinimumIntensityProjection', 'AverageIntensity', ...
+                      'AttenuatedMaximumIntensityProjection', 'Isosurface'};
+            names = {'composite', 'mip', 'minip', 'average', 'attenuated_mip', 'isosurface'};
+            k = [];
+            if ischar(style) || (isstring(style) && isscalar(style))
+                k = find(strcmp(char(style), styles), 1);
+            end
+            if isempty(k)
+                error('volren:invalidArgument', 'RenderingStyle must be one of %s', ...
+                      strjoin(strcat('''', styles, ''''), ', '));
+            end
+            name = names{k};
         end
     end
 

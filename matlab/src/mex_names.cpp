@@ -48,6 +48,9 @@ constexpr Name kNames[] = {
     {"passes[0].masks[0].factors.emission", "MaskFactorEmission"},
     {"passes[0].masks[0].factors.absorption", "MaskFactorAbsorption"},
     {"passes[0].masks[0].factors.reflection", "MaskFactorReflection"},
+    {"passes[0].mode", "RenderingStyle"},
+    {"passes[0].iso_level", "IsosurfaceValue"},
+    {"passes[0].attenuation", "Attenuation"},
 };
 
 // "passes[0].lights[k].position" -> "LightSources(k+1).Position" (the class counts from 1).

@@ -242,6 +242,16 @@ void render_call(const Call& c) {
   if (const mxArray* g = mxGetField(cfg, 0, "gradient")) {
     pass.gradient_mode = volren::parse_gradient_mode(text(g, "cfg.gradient"), "cfg.gradient");
   }
+  // Rendering mode (RenderingStyle, IsosurfaceValue, Attenuation; docs/modes.md).
+  if (const mxArray* m = mxGetField(cfg, 0, "mode")) {
+    pass.mode = volren::parse_render_mode(text(m, "RenderingStyle"), "RenderingStyle");
+  }
+  if (const mxArray* v = mxGetField(cfg, 0, "isoLevel")) {
+    pass.iso_level = static_cast<float>(scalar(v, "IsosurfaceValue"));
+  }
+  if (const mxArray* v = mxGetField(cfg, 0, "attenuation")) {
+    pass.attenuation = static_cast<float>(scalar(v, "Attenuation"));
+  }
 
   const mxArray* lights_arg = field(cfg, "lights", "cfg");
   const std::vector<double> lights = doubles(lights_arg, "LightSources");

@@ -30,6 +30,9 @@ function run_example(file, data, outdir)
                 expected(end + 1, :) = {sprintf('rotation_%d.png', k), image}; %#ok<AGROW>
             end
             if mp4, expected(end + 1, :) = {'zebrafish.mp4', []}; end
+        case 'example_mip'
+            expected = {'mip.png', image; 'mip_attenuated.png', image; ...
+                        'mip_average.png', image; 'isosurface.png', image};
         case 'example_stereo'
             expected = {'stereo_anaglyph.png', image; ...
                         'stereo_side_by_side.png', [image(1), 2 * image(2)]};
