@@ -82,6 +82,10 @@ struct ModeCase {
   bool mask;    // a half-space mask with its own factors
   bool lights;  // an illumination table and a light
   float iso_level;
+  // E = blobs - 0.3, except exact zeros where x < 0.4 (a slab of empty cells): with a level of 0
+  // those zeros are a crossing, so empty-space skipping must be off.
+  bool zero_slab = false;
+  float factor = 1.3f;  // f_e
 };
 
 class ModesVsReference : public ::testing::TestWithParam<ModeCase> {};
@@ -90,6 +94,13 @@ TEST_P(ModesVsReference, CpuMatchesFloat64Reference) {
   const ModeCase c = GetParam();
   const Dims d{22, 18, 16};
   Volume e = blobs(d, c.window ? 250.0f : 1.0f);
+  if (c.zero_slab) {
+    std::vector<float> v(e.view<float>().begin(), e.view<float>().end());
+    for (std::size_t i = 0; i < v.size(); ++i) {
+      v[i] = (i % d.x) < 0.4 * d.x ? 0.0f : v[i] - 0.3f;
+    }
+    e = Volume::from_vector(d, std::move(v));
+  }
   if (c.window) e.set_window(volren::Window{0.0, 250.0});
   Pass pass;
   pass.emission = e;
@@ -98,9 +109,7 @@ TEST_P(ModesVsReference, CpuMatchesFloat64Reference) {
   pass.iso_level = c.iso_level;
   pass.attenuation = 0.7f;
   pass.color = {1.0f, 0.6f, 0.3f};
-  // MinIP of the negated blobs: the minimum is the (negated) brightest sample, not the zero
-  // background, and a windowed pass reaches its bound -1.3 (early termination).
-  pass.factors.emission = c.mode == RenderMode::minip ? -1.3f : 1.3f;
+  pass.factors.emission = c.factor;
   pass.element_size = {1.0f, 1.1f, 0.9f};
   if (c.mask) {
     pass.masks.push_back({volren::Mask::half_space(0, true, 0.1f), {0.4f, 1.0f, 0.5f}});
@@ -119,7 +128,8 @@ TEST_P(ModesVsReference, CpuMatchesFloat64Reference) {
   ASSERT_TRUE(volren::test::all_finite(img));
   if (c.mode == RenderMode::isosurface) {
     // No sample may come so close to the level that float and double could decide differently.
-    for (double m : margin) ASSERT_GT(m, 1e-5) << c.name;
+    // (Exact ties, as samples of exact zeros at a level 0, are decided alike.)
+    for (double m : margin) ASSERT_TRUE(m == 0.0 || m > 1e-5) << c.name << " margin " << m;
     double hits = 0;
     for (std::size_t i = 0; i < margin.size(); ++i) hits += ref[i * 4 + 3];
     ASSERT_GT(hits, 50) << c.name;
@@ -133,15 +143,21 @@ INSTANTIATE_TEST_SUITE_P(
     ::testing::Values(
         ModeCase{"mip", RenderMode::mip, false, false, false, 0.5f},
         ModeCase{"mip_windowed_mask", RenderMode::mip, true, true, false, 0.5f},
+        // MinIP of blobs over zeros: the skipped empty cells make the minimum 0 where a ray
+        // crosses them. Of the negated blobs: the minimum is the negated brightest sample, and
+        // a windowed pass reaches its bound -1.3 (early termination).
         ModeCase{"minip", RenderMode::minip, false, false, false, 0.5f},
-        ModeCase{"minip_windowed_mask", RenderMode::minip, true, true, false, 0.5f},
+        ModeCase{"minip_negated", RenderMode::minip, false, false, false, 0.5f, false, -1.3f},
+        ModeCase{"minip_negated_windowed_mask", RenderMode::minip, true, true, false, 0.5f, false,
+                 -1.3f},
         ModeCase{"average", RenderMode::average, false, false, false, 0.5f},
         ModeCase{"average_mask", RenderMode::average, true, true, false, 0.5f},
         ModeCase{"attenuated_mip", RenderMode::attenuated_mip, false, false, false, 0.5f},
         ModeCase{"attenuated_mip_windowed", RenderMode::attenuated_mip, true, true, false, 0.5f},
         ModeCase{"isosurface_flat", RenderMode::isosurface, false, false, false, 0.55f},
         ModeCase{"isosurface_lit", RenderMode::isosurface, false, false, true, 0.55f},
-        ModeCase{"isosurface_lit_mask", RenderMode::isosurface, true, true, true, 0.4f}),
+        ModeCase{"isosurface_lit_mask", RenderMode::isosurface, true, true, true, 0.4f},
+        ModeCase{"isosurface_level_zero", RenderMode::isosurface, false, false, true, 0.0f, true}),
     [](const ::testing::TestParamInfo<ModeCase>& info) { return std::string(info.param.name); });
 
 // A MIP pass and a composite pass of the same volume are each rendered as their own mode and
