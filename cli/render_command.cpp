@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cmath>
 #include <filesystem>
 #include <iostream>
 #include <limits>
@@ -50,6 +51,8 @@ struct RenderCommand::Args {
   std::vector<std::array<float, 4>> clip_planes;  ///< one per --clip-plane
   std::vector<std::array<float, 6>> clip_boxes;   ///< one per --clip-box
   std::string clip_units = "box";
+  std::string mode;  ///< --mode: every pass's rendering mode
+  std::optional<float> iso_level;
 };
 
 namespace {
@@ -124,6 +127,22 @@ std::string kept_text(const volren::RenderFileReport& r, const fs::path& out) {
   }
   if (!r.removed.empty()) text += "; " + removed_text(r);
   return text;
+}
+
+/// --mode and --iso-level replace every pass's rendering mode and isosurface level
+/// (docs/modes.md).
+template <class Args>
+void apply_mode_flags(const Args& args, volren::Scene& scene) {
+  std::optional<volren::RenderMode> mode;
+  if (!args.mode.empty()) mode = volren::parse_render_mode(args.mode, "--mode");
+  if (args.iso_level && !std::isfinite(*args.iso_level)) {
+    throw Error(ErrorCategory::invalid_argument, "--iso-level",
+                "must be finite, got " + std::to_string(*args.iso_level));
+  }
+  for (volren::Pass& pass : scene.passes) {
+    if (mode) pass.mode = *mode;
+    if (args.iso_level) pass.iso_level = *args.iso_level;
+  }
 }
 
 /// --view, --azimuth/--elevation, --eye/--up and --distance replace the scene's camera
@@ -320,6 +339,11 @@ RenderCommand::RenderCommand(CLI::App& app) : args_(std::make_unique<Args>()) {
                    "Units of --clip-plane and --clip-box: box (world, the box is [-b, b]; "
                    "default) or physical (element_size units from the box centre)")
       ->check(CLI::IsMember({"box", "physical"}));
+  command_->add_option("--mode", a.mode,
+                       "Rendering mode of every pass: composite | mip | minip | average | "
+                       "attenuated_mip | isosurface (overrides the scene; docs/modes.md)");
+  command_->add_option("--iso-level", a.iso_level,
+                       "Isosurface level of every pass's value f_e * E (overrides the scene)");
   command_->add_flag("-v,--verbose", a.verbose,
                      "Print backend, device, image size and render time to stderr");
   command_->add_flag("-q,--quiet", a.quiet,
@@ -381,6 +405,7 @@ int RenderCommand::run() const {
   }
   apply_camera_flags(args, scene);
   apply_clip_flags(args, scene);
+  apply_mode_flags(args, scene);
 
   const bool defaulted = args.output.empty();
   const fs::path out =

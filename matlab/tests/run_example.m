@@ -32,6 +32,9 @@ function run_example(file, data, outdir)
             if mp4, expected(end + 1, :) = {'zebrafish.mp4', []}; end
         case 'example_clip'
             expected = {'clip_plane.png', image; 'clip_box.png', image};
+        case 'example_mip'
+            expected = {'mip.png', image; 'mip_attenuated.png', image; ...
+                        'mip_average.png', image; 'isosurface.png', image};
         case 'example_stereo'
             expected = {'stereo_anaglyph.png', image; ...
                         'stereo_side_by_side.png', [image(1), 2 * image(2)]};

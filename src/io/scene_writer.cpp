@@ -566,6 +566,16 @@ class Writer {
     }
     if (p.allow_nonfinite) o.add("allow_nonfinite", boolean(true));
     if (!p.clipping.empty()) o.add("clip", clip_list(p.clipping, member(path, "clip")));
+    // Rendering mode: each key where it is not the default or its mode uses it.
+    if (p.mode != RenderMode::composite) {
+      o.add("mode", Value::scalar(std::string("\"") + to_string(p.mode) + "\""));
+    }
+    if (p.mode == RenderMode::isosurface || p.iso_level != Pass{}.iso_level) {
+      o.add("iso_level", num(p.iso_level, member(path, "iso_level")));
+    }
+    if (p.mode == RenderMode::attenuated_mip || p.attenuation != Pass{}.attenuation) {
+      o.add("attenuation", num(p.attenuation, member(path, "attenuation")));
+    }
     return o;
   }
 
