@@ -139,6 +139,32 @@ VOLREN_HD_INLINE Vec3 shade_sample(const PassParams& P, const Sampler& S, Vec3 p
   return s;
 }
 
+/// One sample of pass P at world point p, box coordinates q (SPEC §5): its
+/// absorption a = f_a * A(q) and colour s, the mask's factors applied inside
+/// the mask. Returns false, leaving s unset, when a == 0: alpha = 1 - exp(0)
+/// = 0 exactly, so the sample cannot change S. The single-pass composite loop
+/// (integrate_samples) and the combined march (core/combine.hpp) both shade
+/// with this function.
+template <class Sampler>
+VOLREN_HD_INLINE bool absorption_and_colour(const PassParams& P, const Sampler& S, Vec3 p, Vec3 q,
+                                            Vec3 eye, float& a, Vec3& s) {
+  float e;
+  S.sample_emission_absorption(q, e, a);
+  a *= P.f_a;
+  if (a == 0.0f) return false;
+  const float e_raw = e;
+  e *= P.f_e;
+  float f_r = P.f_r;
+  if (P.mask.program_length > 0 && inside_mask(P.mask, S, q, e_raw)) {
+    a *= P.mask.f_a;
+    if (a == 0.0f) return false;
+    e *= P.mask.f_e;
+    f_r *= P.mask.f_r;
+  }
+  s = shade_sample(P, S, p, q, eye, e, f_r);
+  return true;
+}
+
 /// Visits every sample index k of the segment; skips nothing. An iterator's
 /// next(k, ...) returns the first index >= k whose sample may contribute (a
 /// sample it skips must have a == 0), or `count` when none is left. Iterators
@@ -224,22 +250,10 @@ VOLREN_HD_INLINE Rgba integrate_samples(const PassParams& P, const Sampler& S, c
     }
     const Vec3 p = ray.origin + (t0 + static_cast<float>(k) * dt) * ray.dir;
     const Vec3 q = hadamard(p + P.box_half, inv_2b);
-    float e, a;
-    S.sample_emission_absorption(q, e, a);
-    a *= P.f_a;
-    // alpha = 1 - exp(0) = 0 exactly: the sample cannot change S.
-    if (a == 0.0f) continue;
-    const float e_raw = e;
-    e *= P.f_e;
-    float f_r = P.f_r;
-    if (P.mask.program_length > 0 && inside_mask(P.mask, S, q, e_raw)) {
-      a *= P.mask.f_a;
-      if (a == 0.0f) continue;
-      e *= P.mask.f_e;
-      f_r *= P.mask.f_r;
-    }
+    float a;
+    Vec3 s;
+    if (!absorption_and_colour(P, S, p, q, ray.origin, a, s)) continue;
     const float alpha = opacity_of(a * dt);
-    const Vec3 s = shade_sample(P, S, p, q, ray.origin, e, f_r);
     const float w = (1.0f - acc.a) * alpha;
     acc.r += w * s.x;
     acc.g += w * s.y;
