@@ -30,6 +30,7 @@ struct RenderCommand::Args {
   std::string scene;
   std::string output;
   std::string backend;
+  std::string combine;
   int threads = 0;
   int device = 0;
   std::optional<int> width;
@@ -212,6 +213,9 @@ RenderCommand::RenderCommand(CLI::App& app) : args_(std::make_unique<Args>()) {
       "NAME.mp4 (NAME_%04d.png in a build without MP4)");
   command_->add_option("--backend", a.backend, "auto | cpu | cuda; overrides the scene's backend")
       ->check(CLI::IsMember({"auto", "cpu", "cuda"}));
+  command_->add_option("--combine", a.combine,
+                       "sum | composite: passes added, or composited in one march so that "
+                       "they occlude each other (docs/combine.md); overrides the scene's");
   command_
       ->add_option("--threads", a.threads,
                    "CPU worker threads (0 = all hardware threads); at most 4 x the hardware "
@@ -313,6 +317,7 @@ int RenderCommand::run() const {
   volren::Scene scene = with_flag_names([&] { return file.scene(variant); });
   if (!variant.empty() && variant != "none") note("using the scene's variant \"" + variant + "\"");
   for (const std::string& w : scene.warnings) std::cerr << "volren: warning: " << w << "\n";
+  if (!args.combine.empty()) scene.combine = volren::parse_pass_combine(args.combine, "--combine");
   if (args.width) scene.width = *args.width;
   if (args.height) scene.height = *args.height;
   if (scene.width == 0 || scene.height == 0) {

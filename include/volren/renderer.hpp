@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "volren/camera.hpp"
+#include "volren/combine.hpp"
 #include "volren/image.hpp"
 #include "volren/pass.hpp"
 #include "volren/volume.hpp"
@@ -36,7 +37,7 @@ std::vector<std::string> cuda_device_names();
 int max_cpu_threads() noexcept;
 
 /// How far one render call is: `done` of `total` pixels, counted once per pass (total =
-/// width x height x passes).
+/// width x height x passes), or once in all for PassCombine::composite (total = width x height).
 struct RenderProgress {
   std::int64_t done = 0;
   std::int64_t total = 0;
@@ -98,12 +99,15 @@ class Renderer {
   Renderer(const Renderer&) = delete;
   Renderer& operator=(const Renderer&) = delete;
 
-  /// Render one pass, or several passes rendered separately and summed.
+  /// Render one pass, or several passes combined as `combine` says: rendered separately and
+  /// summed (PassCombine::sum), or composited together in one march (PassCombine::composite,
+  /// docs/combine.md; at most 16 passes).
   Image render(const Pass& pass, const Camera& camera, int width, int height);
-  Image render(std::span<const Pass> passes, const Camera& camera, int width, int height);
+  Image render(std::span<const Pass> passes, const Camera& camera, int width, int height,
+               PassCombine combine = PassCombine::sum);
   /// As render(), reusing `out`'s storage when its size matches.
   void render_into(std::span<const Pass> passes, const Camera& camera, int width, int height,
-                   Image& out);
+                   Image& out, PassCombine combine = PassCombine::sum);
 
   Backend backend() const;
   /// "CPU (N threads)" or the CUDA device's name.

@@ -93,6 +93,9 @@ struct Scene {
   int width = 0;
   int height = 0;
   Backend backend = Backend::automatic;
+  /// "combine": how the passes make one image (docs/combine.md): "sum" (default) or
+  /// "composite".
+  PassCombine combine = PassCombine::sum;
   Camera camera;
   std::vector<Pass> passes;
   /// Every volume the file declares, by name. A name used in several roles or passes is one

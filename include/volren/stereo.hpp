@@ -20,14 +20,17 @@ struct StereoPair {
   Image right;
 };
 
+/// Each eye is rendered with the passes combined as `combine` says (Renderer::render).
 StereoPair render_stereo_pair(Renderer& renderer, std::span<const Pass> passes,
-                              const Camera& camera, int width, int height, float x_offset);
+                              const Camera& camera, int width, int height, float x_offset,
+                              PassCombine combine = PassCombine::sum);
 
 /// Anaglyph: R from the left eye, G and B from the right (W x H); side by side:
 /// left | right (2W x H). Alpha: the mean of the eyes (anaglyph), as rendered (side by side).
 Image compose_stereo(const StereoPair& pair, StereoMode mode);
 
 Image render_stereo(Renderer& renderer, std::span<const Pass> passes, const Camera& camera,
-                    int width, int height, const StereoOptions& options);
+                    int width, int height, const StereoOptions& options,
+                    PassCombine combine = PassCombine::sum);
 
 }  // namespace volren

@@ -5,6 +5,7 @@
 #include "volren/animation.hpp"
 #include "volren/build_info.hpp"
 #include "volren/camera.hpp"
+#include "volren/combine.hpp"
 #include "volren/config.hpp"
 #include "volren/error.hpp"
 #include "volren/formats.hpp"

@@ -6,7 +6,9 @@
 #include <map>
 #include <string>
 #include <thread>
+#include <vector>
 
+#include "core/combine.hpp"
 #include "core/empty_space.hpp"
 #include "core/integrator.hpp"
 #include "core/sampler.hpp"
@@ -98,6 +100,86 @@ core::SoftwareSamplerT<TE> make_sampler(const Pass& pass) {
   return s;
 }
 
+/// A pass's sampler with its emission type chosen at run time (the combined march takes passes
+/// of any types together); the one for `type` is used.
+struct AnySampler {
+  SampleType type = SampleType::float32;
+  core::SoftwareSamplerT<float> f32;
+  core::SoftwareSamplerT<std::uint16_t> u16;
+  core::SoftwareSamplerT<std::uint8_t> u8;
+};
+
+AnySampler make_any_sampler(const Pass& pass) {
+  AnySampler s;
+  s.type = pass.emission->type();
+  switch (s.type) {
+    case SampleType::uint16:
+      s.u16 = make_sampler<std::uint16_t>(pass);
+      break;
+    case SampleType::uint8:
+      s.u8 = make_sampler<std::uint8_t>(pass);
+      break;
+    case SampleType::float32:
+      s.f32 = make_sampler<float>(pass);
+      break;
+  }
+  return s;
+}
+
+/// The pass set of core::integrate_combined over host samplers of any types. (A switch, not
+/// std::visit, so that everything inlines into the x86-64-v3 tile loop.)
+struct CpuPassSet {
+  const core::PassParams* params_of = nullptr;
+  const AnySampler* samplers = nullptr;
+  int passes = 0;
+
+  VOLREN_HD_INLINE int count() const { return passes; }
+  VOLREN_HD_INLINE const core::PassParams& params(int i) const { return params_of[i]; }
+  VOLREN_HD_INLINE bool sample(int i, Vec3 p, Vec3 q, Vec3 eye, float& a, Vec3& s) const {
+    const AnySampler& S = samplers[i];
+    switch (S.type) {
+      case SampleType::uint16:
+        return core::absorption_and_colour(params_of[i], S.u16, p, q, eye, a, s);
+      case SampleType::uint8:
+        return core::absorption_and_colour(params_of[i], S.u8, p, q, eye, a, s);
+      case SampleType::float32:
+      default:
+        return core::absorption_and_colour(params_of[i], S.f32, p, q, eye, a, s);
+    }
+  }
+};
+
+/// The combined march (docs/combine.md) for pixels [x0, x1) x [y0, y1), written into `out`.
+VOLREN_HD_INLINE void render_combined_tile(const core::CombinedParams& combined,
+                                           const CpuPassSet& set, const core::CameraParams& cam,
+                                           int x0, int x1, int y0, int y1, Image& out) {
+  for (int y = y0; y < y1; ++y) {
+    for (int x = x0; x < x1; ++x) {
+      const core::Rgba c = core::integrate_combined(combined, set, core::camera_ray(cam, x, y));
+      float* px = out.pixel(x, y);
+      px[0] = c.r;
+      px[1] = c.g;
+      px[2] = c.b;
+      px[3] = c.a;
+    }
+  }
+}
+
+void render_combined_tile_baseline(const core::CombinedParams& combined, const CpuPassSet& set,
+                                   const core::CameraParams& cam, int x0, int x1, int y0, int y1,
+                                   Image& out) {
+  render_combined_tile(combined, set, cam, x0, x1, y0, y1, out);
+}
+
+#if defined(VOLREN_CPU_X86_64_V3)
+/// The same for x86-64-v3, as render_tile_v3: a single pass combined gives what it gives alone.
+__attribute__((target("arch=x86-64-v3"))) void render_combined_tile_v3(
+    const core::CombinedParams& combined, const CpuPassSet& set, const core::CameraParams& cam,
+    int x0, int x1, int y0, int y1, Image& out) {
+  render_combined_tile(combined, set, cam, x0, x1, y0, y1, out);
+}
+#endif
+
 class CpuBackend final : public BackendImpl {
  public:
   explicit CpuBackend(int threads) : pool_(threads) {}
@@ -111,8 +193,12 @@ class CpuBackend final : public BackendImpl {
 
   void render(const PreparedScene& scene, Image& out) override {
     std::fill(out.rgba.begin(), out.rgba.end(), 0.0f);
-    std::map<std::uint64_t, core::OccupancyData> used;
     done_before_ = 0;
+    if (scene.combine == PassCombine::composite) {
+      render_combined(scene, out);
+      return;
+    }
+    std::map<std::uint64_t, core::OccupancyData> used;
     for (const PreparedPass& pp : scene.passes) {
       core::PassParams params = pp.params;
       params.lights = pp.lights.data();
@@ -144,29 +230,63 @@ class CpuBackend final : public BackendImpl {
   template <class Sampler>
   void render_pass(const PreparedScene& scene, const core::PassParams& params,
                    const Sampler& sampler, const core::SkipWithRuns& iterator, Image& out) {
+    const core::CameraParams cam = scene.camera;
+    for_each_tile(scene, static_cast<std::int64_t>(scene.passes.size()),
+                  [&](int x0, int x1, int y0, int y1) {
+#if defined(VOLREN_CPU_X86_64_V3)
+                    if (use_v3_) {
+                      render_tile_v3(params, sampler, iterator, cam, x0, x1, y0, y1, out);
+                    } else {
+                      render_tile_baseline(params, sampler, iterator, cam, x0, x1, y0, y1, out);
+                    }
+#else
+                    render_tile_baseline(params, sampler, iterator, cam, x0, x1, y0, y1, out);
+#endif
+                  });
+  }
+
+  /// All passes in one march per pixel (docs/combine.md), written into `out`.
+  void render_combined(const PreparedScene& scene, Image& out) {
+    std::vector<core::PassParams> params;
+    std::vector<AnySampler> samplers;
+    for (const PreparedPass& pp : scene.passes) {
+      params.push_back(pp.params);
+      params.back().lights = pp.lights.data();
+      samplers.push_back(make_any_sampler(*pp.pass));
+    }
+    const CpuPassSet set{params.data(), samplers.data(), static_cast<int>(params.size())};
+    const core::CombinedParams combined = scene.combined;
+    const core::CameraParams cam = scene.camera;
+    for_each_tile(scene, 1, [&](int x0, int x1, int y0, int y1) {
+#if defined(VOLREN_CPU_X86_64_V3)
+      if (use_v3_) {
+        render_combined_tile_v3(combined, set, cam, x0, x1, y0, y1, out);
+      } else {
+        render_combined_tile_baseline(combined, set, cam, x0, x1, y0, y1, out);
+      }
+#else
+      render_combined_tile_baseline(combined, set, cam, x0, x1, y0, y1, out);
+#endif
+    });
+  }
+
+  /// Calls tile(x0, x1, y0, y1) for every 16 x 16 tile of the image on the pool, reporting
+  /// progress out of width x height x `marches` pixels.
+  template <class Tile>
+  void for_each_tile(const PreparedScene& scene, std::int64_t marches, const Tile& tile_fn) {
     const int tiles_x = (scene.width + kTile - 1) / kTile;
     const int tiles_y = (scene.height + kTile - 1) / kTile;
-    const core::CameraParams cam = scene.camera;
     // Progress is reported by the calling thread only, after each tile it renders, with the
     // pixels every thread has finished: the caller's callback needs no locking.
     const std::thread::id caller = std::this_thread::get_id();
-    const std::int64_t total = static_cast<std::int64_t>(scene.width) * scene.height *
-                               static_cast<std::int64_t>(scene.passes.size());
+    const std::int64_t total = static_cast<std::int64_t>(scene.width) * scene.height * marches;
     std::atomic<std::int64_t> done{0};
     pool_.parallel_for(static_cast<std::size_t>(tiles_x) * tiles_y, [&](std::size_t tile) {
       const int x0 = static_cast<int>(tile % tiles_x) * kTile;
       const int y0 = static_cast<int>(tile / tiles_x) * kTile;
       const int x1 = std::min(x0 + kTile, scene.width);
       const int y1 = std::min(y0 + kTile, scene.height);
-#if defined(VOLREN_CPU_X86_64_V3)
-      if (use_v3_) {
-        render_tile_v3(params, sampler, iterator, cam, x0, x1, y0, y1, out);
-      } else {
-        render_tile_baseline(params, sampler, iterator, cam, x0, x1, y0, y1, out);
-      }
-#else
-      render_tile_baseline(params, sampler, iterator, cam, x0, x1, y0, y1, out);
-#endif
+      tile_fn(x0, x1, y0, y1);
       if (scene.progress != nullptr) {
         const std::int64_t pixels = static_cast<std::int64_t>(x1 - x0) * (y1 - y0);
         const std::int64_t now = done.fetch_add(pixels, std::memory_order_relaxed) + pixels;

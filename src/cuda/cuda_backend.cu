@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "render/backend.hpp"
+#include "core/combine.hpp"
 #include "core/integrator.hpp"
 #include "render/occupancy_grid.hpp"
 #include "core/ray.hpp"
@@ -179,6 +180,23 @@ __global__ void __launch_bounds__(kBlockThreads)
       },
       iterator);
   store_pixel(out, i, acc, accumulate);
+}
+
+/// All passes of a frame in one march per pixel (docs/combine.md): `params` and
+/// `samplers` hold combined.pass_count passes in device memory. One thread per
+/// pixel, one segment per ray.
+__global__ void __launch_bounds__(kBlockThreads)
+    render_combined_kernel(core::CombinedParams combined, const core::PassParams* params,
+                           const TextureSampler* samplers, core::CameraParams camera,
+                           float4* out) {
+  const std::size_t pixels = static_cast<std::size_t>(camera.width) * camera.height;
+  const std::size_t i = static_cast<std::size_t>(blockIdx.x) * blockDim.x + threadIdx.x;
+  if (i >= pixels) return;
+  const int px = static_cast<int>(i % static_cast<std::size_t>(camera.width));
+  const int py = static_cast<int>(i / static_cast<std::size_t>(camera.width));
+  const core::UniformPassSet<TextureSampler> set{params, samplers, combined.pass_count};
+  store_pixel(out, i, core::integrate_combined(combined, set, core::camera_ray(camera, px, py)),
+              false);
 }
 
 /// Parts each ray of a pass is cut into. The kernel's time is bounded below
@@ -343,8 +361,11 @@ class CudaBackend final : public detail::BackendImpl {
 
     VOLREN_CUDA_CHECK(cudaEventRecord(events_[0], stream_));
     const std::vector<VolumeUse> uses = collect_uses(scene);
+    // The combined march visits every sample (docs/combine.md): no occupancy grids, no segments.
+    const bool combined = scene.combine == PassCombine::composite;
+    const std::size_t pass_count = combined ? scene.passes.size() : 0;
     std::size_t occupancy_bytes = 0;
-    if (skip_empty_space_) {
+    if (skip_empty_space_ && !combined) {
       for (const detail::PreparedPass& p : scene.passes) {
         const Volume& a = *p.pass->absorption;
         if (!a.is_constant() && occupancy_.find(a.id()) == occupancy_.end()) {
@@ -358,7 +379,7 @@ class CudaBackend final : public detail::BackendImpl {
     std::vector<int> segments(scene.passes.size(), 1);
     std::size_t counters = 0;
     int most_segments = 1;
-    for (std::size_t i = 0; i < scene.passes.size(); ++i) {
+    for (std::size_t i = 0; i < scene.passes.size() && !combined; ++i) {
       segments[i] =
           segments_for(scene.passes[i].params, pixels, segment_buffer_bytes_, forced_segments_);
       most_segments = std::max(most_segments, segments[i]);
@@ -368,8 +389,10 @@ class CudaBackend final : public detail::BackendImpl {
     const std::size_t segment_values = most_segments > 1 ? most_segments * pixels : 0;
     cache_->ensure_resident(uses, output_.growth_bytes(pixels) + lights_.growth_bytes(light_count) +
                                       task_counters_.growth_bytes(counters) +
-                                      segment_out_.growth_bytes(segment_values) + occupancy_bytes);
-    update_occupancy(scene);
+                                      segment_out_.growth_bytes(segment_values) + occupancy_bytes +
+                                      pass_params_.growth_bytes(pass_count) +
+                                      pass_samplers_.growth_bytes(pass_count));
+    if (!combined) update_occupancy(scene);
     output_.reserve(pixels);
     segment_out_.reserve(segment_values);
     lights_.reserve(std::max<std::size_t>(light_count, 1));
@@ -393,9 +416,10 @@ class CudaBackend final : public detail::BackendImpl {
       VOLREN_CUDA_CHECK(
           cudaMemsetAsync(task_counters_.data(), 0, counters * sizeof(unsigned int), stream_));
     }
+    if (combined) render_combined(scene);
     std::size_t light_offset = 0;
     unsigned int* counter = task_counters_.data();
-    for (std::size_t i = 0; i < scene.passes.size(); ++i) {
+    for (std::size_t i = 0; i < scene.passes.size() && !combined; ++i) {
       const detail::PreparedPass& p = scene.passes[i];
       core::PassParams params = p.params;
       params.lights = lights_.data() + light_offset;
@@ -466,7 +490,8 @@ class CudaBackend final : public detail::BackendImpl {
     MemoryReport r;
     cache_->fill_report(r);
     std::size_t buffers =
-        output_.bytes() + segment_out_.bytes() + lights_.bytes() + task_counters_.bytes();
+        output_.bytes() + segment_out_.bytes() + lights_.bytes() + task_counters_.bytes() +
+        pass_params_.bytes() + pass_samplers_.bytes();
     for (const auto& [id, occ] : occupancy_) buffers += occ.bytes();
     r.buffer_bytes += buffers;
     r.resident_bytes += buffers;
@@ -482,6 +507,36 @@ class CudaBackend final : public detail::BackendImpl {
   const detail::CudaFrameTimings& timings() const { return timings_; }
 
  private:
+  /// Launches render_combined_kernel over all passes of `scene` into output_ (lights_ holds
+  /// the passes' lights in pass order).
+  void render_combined(const detail::PreparedScene& scene) {
+    std::vector<core::PassParams> params;
+    std::vector<TextureSampler> samplers;
+    std::size_t light_offset = 0;
+    for (const detail::PreparedPass& p : scene.passes) {
+      params.push_back(p.params);
+      params.back().lights = lights_.data() + light_offset;
+      light_offset += p.lights.size();
+      samplers.push_back(make_sampler(p));
+    }
+    pass_params_.reserve(params.size());
+    pass_samplers_.reserve(samplers.size());
+    // Pageable sources: the runtime has copied them out when these return.
+    VOLREN_CUDA_CHECK(cudaMemcpyAsync(pass_params_.data(), params.data(),
+                                      params.size() * sizeof(core::PassParams),
+                                      cudaMemcpyHostToDevice, stream_));
+    VOLREN_CUDA_CHECK(cudaMemcpyAsync(pass_samplers_.data(), samplers.data(),
+                                      samplers.size() * sizeof(TextureSampler),
+                                      cudaMemcpyHostToDevice, stream_));
+    const std::size_t pixels = static_cast<std::size_t>(scene.width) * scene.height;
+    const unsigned int blocks =
+        static_cast<unsigned int>((pixels + kBlockThreads - 1) / kBlockThreads);
+    render_combined_kernel<<<blocks, kBlockThreads, 0, stream_>>>(
+        scene.combined, pass_params_.data(), pass_samplers_.data(), scene.camera,
+        output_.data());
+    VOLREN_CUDA_CHECK_LAUNCH("render_combined_kernel");
+  }
+
   void release_all() noexcept {
     if (stream_) VOLREN_CUDA_CHECK_NOTHROW(cudaStreamSynchronize(stream_));
     if (cache_) cache_->release();
@@ -490,6 +545,8 @@ class CudaBackend final : public detail::BackendImpl {
     segment_out_.release();
     lights_.release();
     task_counters_.release();
+    pass_params_.release();
+    pass_samplers_.release();
     host_lights_.clear();
     host_lights_.shrink_to_fit();
   }
@@ -606,6 +663,8 @@ class CudaBackend final : public detail::BackendImpl {
   std::size_t segment_buffer_bytes_ = kSegmentBufferBytes;  ///< most for segment_out_
   DeviceBuffer<Light> lights_;
   DeviceBuffer<unsigned int> task_counters_;  ///< one per kernel launch of a frame
+  DeviceBuffer<core::PassParams> pass_params_;  ///< the combined march's passes
+  DeviceBuffer<TextureSampler> pass_samplers_;
   int grid_skip_ = 1;                         ///< resident blocks of the kernel instances
   int grid_runs_ = 1;
   int grid_all_ = 1;

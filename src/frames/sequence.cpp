@@ -148,9 +148,10 @@ void render_frame_into(Renderer& renderer, const Scene& scene, int frame, Image&
   }
   try {
     if (scene.stereo) {
-      out = render_stereo(renderer, passes, camera, scene.width, scene.height, *scene.stereo);
+      out = render_stereo(renderer, passes, camera, scene.width, scene.height, *scene.stereo,
+                          scene.combine);
     } else {
-      renderer.render_into(passes, camera, scene.width, scene.height, out);
+      renderer.render_into(passes, camera, scene.width, scene.height, out, scene.combine);
     }
   } catch (const Error& e) {
     if (!scene.animation) throw;

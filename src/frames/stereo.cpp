@@ -52,7 +52,8 @@ int stereo_delta(float x_offset, float focal_length, int width) {
 }
 
 StereoPair render_stereo_pair(Renderer& renderer, std::span<const Pass> passes,
-                              const Camera& camera, int width, int height, float x_offset) {
+                              const Camera& camera, int width, int height, float x_offset,
+                              PassCombine combine) {
   if (width < 1 || height < 1) {
     fail("width",
          "image size must be >= 1x1, got " + std::to_string(width) + "x" + std::to_string(height));
@@ -64,8 +65,8 @@ StereoPair render_stereo_pair(Renderer& renderer, std::span<const Pass> passes,
   Camera left = camera;
   left.x_offset = camera.x_offset - b;
   const int wide = width + delta;
-  const Image right_full = renderer.render(passes, right, wide, height);
-  const Image left_full = renderer.render(passes, left, wide, height);
+  const Image right_full = renderer.render(passes, right, wide, height, combine);
+  const Image left_full = renderer.render(passes, left, wide, height, combine);
   return {crop_columns(left_full, delta, width), crop_columns(right_full, 0, width)};
 }
 
@@ -103,9 +104,10 @@ Image compose_stereo(const StereoPair& pair, StereoMode mode) {
 }
 
 Image render_stereo(Renderer& renderer, std::span<const Pass> passes, const Camera& camera,
-                    int width, int height, const StereoOptions& options) {
+                    int width, int height, const StereoOptions& options, PassCombine combine) {
   return compose_stereo(
-      render_stereo_pair(renderer, passes, camera, width, height, options.x_offset), options.mode);
+      render_stereo_pair(renderer, passes, camera, width, height, options.x_offset, combine),
+      options.mode);
 }
 
 }  // namespace volren

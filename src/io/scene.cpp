@@ -556,8 +556,8 @@ Scene build(const json& root, const fs::path& base_dir) {
   object_at(root, "scene");
   // "masks", "stereo", "animation", "output", "variants": src/io/scene_animation.cpp.
   check_keys(root, "",
-             {"image", "backend", "camera", "lights", "volumes", "passes", "masks", "stereo",
-              "animation", "output", "variants"});
+             {"image", "backend", "combine", "camera", "lights", "volumes", "passes", "masks",
+              "stereo", "animation", "output", "variants"});
   Scene scene;
 
   // Without "image" the size stays 0 x 0, for a front end to set (volren render --width
@@ -574,6 +574,9 @@ Scene build(const json& root, const fs::path& base_dir) {
 
   if (const json* v = find(root, "backend")) {
     scene.backend = parse_backend(string_at(*v, "backend"), "backend");
+  }
+  if (const json* v = find(root, "combine")) {
+    scene.combine = parse_pass_combine(string_at(*v, "combine"), "combine");
   }
   if (const json* v = find(root, "camera")) scene.camera = parse_camera(*v);
 

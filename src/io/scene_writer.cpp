@@ -246,6 +246,7 @@ class Writer {
       root.add("image", std::move(image));
     }
     root.add("backend", str(to_string(s_.backend), "backend"));
+    if (s_.combine != PassCombine::sum) root.add("combine", str(to_string(s_.combine), "combine"));
     root.add("camera", camera());
 
     // Scene-level lights when every pass has the same (the parser gives each pass a copy).

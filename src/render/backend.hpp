@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "core/combine.hpp"
 #include "core/kernel_params.hpp"
 #include "volren/image.hpp"
 #include "volren/pass.hpp"
@@ -34,6 +35,11 @@ struct PreparedScene {
   core::CameraParams camera{};
   int width = 0;
   int height = 0;
+  /// sum: a backend renders each pass on its own and adds the images. composite: one march
+  /// over all passes (core::integrate_combined) with `combined`; every pass's params.step is
+  /// then combined.step.
+  PassCombine combine = PassCombine::sum;
+  core::CombinedParams combined{};
   /// RendererOptions::progress, or null. The Renderer reports the start and the end of a call;
   /// a backend may report between them, on the calling thread, with done increasing.
   const std::function<void(const RenderProgress&)>* progress = nullptr;
@@ -45,7 +51,7 @@ class BackendImpl {
   virtual Backend kind() const = 0;
   virtual std::string device_name() const = 0;
   virtual int max_image_dimension() const = 0;
-  /// Render and sum all passes into `out` (already sized width x height).
+  /// Render all passes into `out` (already sized width x height), combined as scene.combine says.
   virtual void render(const PreparedScene& scene, Image& out) = 0;
   virtual MemoryReport memory_report() const { return {}; }
   virtual void release() {}

@@ -118,7 +118,7 @@ void warn_extent_mismatch(std::span<const Pass> passes, const std::function<void
 
 PreparedScene prepare_scene(std::span<const Pass> passes, const Camera& camera, int width,
                             int height, int max_image_dimension,
-                            const std::function<void(Warning)>& warn) {
+                            const std::function<void(Warning)>& warn, PassCombine combine) {
   if (width < 1 || width > max_image_dimension) {
     fail("width", "must be in [1, " + std::to_string(max_image_dimension) + "], got " +
                       std::to_string(width));
@@ -283,7 +283,42 @@ PreparedScene prepare_scene(std::span<const Pass> passes, const Camera& camera, 
     scene.passes.push_back(std::move(pp));
   }
   warn_extent_mismatch(passes, warn);
+  if (combine == PassCombine::composite) prepare_combined(passes, scene);
   return scene;
+}
+
+void prepare_combined(std::span<const Pass> passes, PreparedScene& scene) {
+  if (passes.size() > static_cast<std::size_t>(core::kMaxCombinedPasses)) {
+    fail("passes", "combine \"composite\" takes at most " +
+                       std::to_string(core::kMaxCombinedPasses) + " passes, got " +
+                       std::to_string(passes.size()));
+  }
+  core::CombinedParams c;
+  c.pass_count = static_cast<int>(scene.passes.size());
+  std::size_t finest = 0;
+  Vec3 reach{0.0f, 0.0f, 0.0f};  // the half extents of the smallest box holding every box
+  for (std::size_t i = 0; i < scene.passes.size(); ++i) {
+    const core::PassParams& p = scene.passes[i].params;
+    if (i == 0 || p.step < c.step) {
+      c.step = p.step;
+      finest = i;
+    }
+    c.tau = i == 0 ? p.tau : std::max(c.tau, p.tau);
+    reach = {std::max(reach.x, p.box_half.x), std::max(reach.y, p.box_half.y),
+             std::max(reach.z, p.box_half.z)};
+  }
+  const double diagonal = 2.0 * std::sqrt(double(reach.x) * reach.x + double(reach.y) * reach.y +
+                                          double(reach.z) * reach.z);
+  if (diagonal / c.step > core::kMaxSamplesPerRay - 1) {
+    fail("passes[" + std::to_string(finest) + "].step",
+         "the combined march's step " + num(c.step) + " (the smallest of the passes') gives " +
+             num(diagonal / c.step) + " samples across the passes' boxes (diagonal " +
+             num(diagonal) + "); at most " + std::to_string(core::kMaxSamplesPerRay) +
+             " are allowed");
+  }
+  for (PreparedPass& pp : scene.passes) pp.params.step = c.step;
+  scene.combine = PassCombine::composite;
+  scene.combined = c;
 }
 
 namespace {

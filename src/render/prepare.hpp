@@ -24,10 +24,19 @@ core::CameraParams make_camera_params(const Camera& camera, int width, int heigh
 
 /// Validates everything and builds the PreparedScene. Throws Error naming the
 /// argument (e.g. "passes[1].opacity_threshold"); calls `warn` for problems
-/// that do not stop the render. Nothing is modified on failure.
+/// that do not stop the render. Nothing is modified on failure. With PassCombine::composite the
+/// passes also share one step and threshold (prepare_combined).
 PreparedScene prepare_scene(std::span<const Pass> passes, const Camera& camera, int width,
                             int height, int max_image_dimension,
-                            const std::function<void(Warning)>& warn);
+                            const std::function<void(Warning)>& warn,
+                            PassCombine combine = PassCombine::sum);
+
+/// The combined march's shared parameters (docs/combine.md): Delta = the smallest step of the
+/// passes, written into every pass's params.step; tau = the largest threshold. This is the one
+/// place that decides whether the passes can be composited together (at most
+/// core::kMaxCombinedPasses passes; a step that would take more than core::kMaxSamplesPerRay
+/// samples across the passes' boxes is an error naming that pass's step).
+void prepare_combined(std::span<const Pass> passes, PreparedScene& scene);
 
 /// Checks a rendered image, so no NaN or Inf leaves the renderer. Where a pass renders NaN/Inf
 /// voxels it was allowed to (Pass::allow_nonfinite), the non-finite values become 0 and `warn`

@@ -36,6 +36,17 @@ Backend parse_backend(std::string_view name, const std::string& argument) {
               "must be one of auto, cpu, cuda, got " + detail::quoted(name));
 }
 
+const char* to_string(PassCombine combine) noexcept {
+  return combine == PassCombine::composite ? "composite" : "sum";
+}
+
+PassCombine parse_pass_combine(std::string_view name, const std::string& argument) {
+  if (name == "sum") return PassCombine::sum;
+  if (name == "composite") return PassCombine::composite;
+  throw Error(ErrorCategory::invalid_argument, argument,
+              "must be \"sum\" or \"composite\", got " + detail::quoted(name));
+}
+
 int max_cpu_threads() noexcept {
   const unsigned hardware = std::thread::hardware_concurrency();  // 0 when unknown
   return static_cast<int>(std::clamp(4u * std::min(hardware, 1024u), 64u, 1024u));
@@ -117,19 +128,21 @@ Image Renderer::render(const Pass& pass, const Camera& camera, int width, int he
   return render(std::span<const Pass>(&pass, 1), camera, width, height);
 }
 
-Image Renderer::render(std::span<const Pass> passes, const Camera& camera, int width, int height) {
+Image Renderer::render(std::span<const Pass> passes, const Camera& camera, int width, int height,
+                       PassCombine combine) {
   Image out;
-  render_into(passes, camera, width, height, out);
+  render_into(passes, camera, width, height, out, combine);
   return out;
 }
 
 void Renderer::render_into(std::span<const Pass> passes, const Camera& camera, int width,
-                           int height, Image& out) {
+                           int height, Image& out, PassCombine combine) {
   detail::PreparedScene scene =
       detail::prepare_scene(passes, camera, width, height, impl_->max_image_dimension(),
-                            [this](Warning w) { warn(std::move(w)); });
-  const RenderProgress all{
-      0, static_cast<std::int64_t>(width) * height * static_cast<std::int64_t>(passes.size())};
+                            [this](Warning w) { warn(std::move(w)); }, combine);
+  const std::int64_t marches =
+      combine == PassCombine::composite ? 1 : static_cast<std::int64_t>(passes.size());
+  const RenderProgress all{0, static_cast<std::int64_t>(width) * height * marches};
   if (out.width != width || out.height != height ||
       out.rgba.size() != static_cast<std::size_t>(width) * height * 4) {
     check_host_allocation(static_cast<std::size_t>(width) * static_cast<std::size_t>(height),

@@ -224,6 +224,7 @@ class SceneComparison {
       differ("width", std::to_string(a.width) + " vs " + std::to_string(b.width));
     if (a.height != b.height) differ("height", "differs");
     same_value(a.backend, b.backend, "backend");
+    same_value(a.combine, b.combine, "combine");
     same(a.camera.focal_length, b.camera.focal_length, "camera.focal_length");
     same(a.camera.distance, b.camera.distance, "camera.distance");
     same(a.camera.x_offset, b.camera.x_offset, "camera.x_offset");
