@@ -49,6 +49,10 @@ classdef VolumeRender < handle
     %                          multipliers inside the mask (a fade without
     %                          changing Data: SPEC §13) [1]
     %     AllowNonFinite     - NaN/Inf voxels warn instead of failing [false]
+    %     Channels           - further passes: a VolumeRender or a cell of them,
+    %                          rendered with this one's camera and image [[]]
+    %     PassCombine        - 'sum' | 'composite': how this pass and its Channels
+    %                          make one image (docs/combine.md) ['sum']
     %
     %   VolumeRender methods:
     %     render               - render an image (H x W x 3 single)
@@ -140,6 +144,17 @@ classdef VolumeRender < handle
         MaskFactorReflection = 1.0;
         % AllowNonFinite  true: NaN/Inf voxels give a warning instead of an error.
         AllowNonFinite = false;
+
+        % Channels  Further passes rendered with this one: a VolumeRender or a 1xN cell of
+        %   them (in MATLAB also a VolumeRender array). Each gives its volumes, factors, colour, mask, opacity threshold,
+        %   element size and lights; this object gives the camera, ImageResolution, stereo
+        %   settings and Backend, and a channel's own Channels are not used. [] = none.
+        Channels = [];
+        % PassCombine  How this pass and its Channels make one image: 'sum' (each rendered on
+        %   its own and added, as the original toolbox's scripts add images) or 'composite'
+        %   (one ray march through all of them: absorptions add, colours mix by absorption,
+        %   so a channel in front hides what lies behind it; docs/combine.md).
+        PassCombine = 'sum';
     end
 
     properties (SetAccess = private, Hidden = true)
@@ -499,6 +514,28 @@ classdef VolumeRender < handle
             this.AllowNonFinite = logical(v);
         end
 
+        function set.Channels(this, v)
+            if isempty(v)
+                v = [];
+            elseif iscell(v)
+                if ~all(cellfun(@(c) isa(c, 'VolumeRender') && isscalar(c), v))
+                    error('volren:invalidArgument', ...
+                          'Channels must be VolumeRender objects (an array or a cell of them)');
+                end
+            elseif ~isa(v, 'VolumeRender')
+                error('volren:invalidArgument', ...
+                      'Channels must be VolumeRender objects (an array or a cell of them)');
+            end
+            this.Channels = v;
+        end
+
+        function set.PassCombine(this, v)
+            if ~ischar(v) || ~any(strcmp(v, {'sum', 'composite'}))
+                error('volren:invalidArgument', 'PassCombine must be ''sum'' or ''composite''');
+            end
+            this.PassCombine = v;
+        end
+
         function set.Backend(this, v)
             if ~ischar(v) || ~any(strcmp(v, {'auto', 'cuda', 'cpu'}))
                 error('volren:invalidArgument', 'Backend must be ''auto'', ''cuda'' or ''cpu''');
@@ -522,9 +559,13 @@ classdef VolumeRender < handle
             h = this.Handle;
         end
 
-        function [cfg, ids, versions, data] = sceneCall(this, rotations, frames)
+        function [cfg, ids, versions, data] = sceneCall(this, rotations, frames, asChannel)
             % sceneCall  The arguments of volren_mex('render'): every convention of the
             %   toolbox is applied here ([z y x] -> (x, y, z)), so the MEX sees world values.
+            %   asChannel: the pass fields only (no image size needed), for cfg.channels.
+            if nargin < 4
+                asChannel = false;
+            end
             if ~isa(this.VolumeEmission, 'Volume')
                 error('volren:invalidArgument', 'VolumeEmission is not set: assign a Volume');
             end
@@ -540,7 +581,7 @@ classdef VolumeRender < handle
                       'VolumeGradientX/Y/Z must be set all three or none; missing: %s', ...
                       strjoin(names(~given), ', '));
             end
-            if any(this.ImageResolution < 1)
+            if ~asChannel && any(this.ImageResolution < 1)
                 error('volren:invalidArgument', ...
                       ['ImageResolution is not set: assign [width height], ', ...
                        'e.g. size(v.Data, [1 2])']);
@@ -596,6 +637,48 @@ classdef VolumeRender < handle
             if frames ~= size(rotations, 3)
                 error('volren:internal', 'VolumeRender: %d rotations for %d frames', ...
                       size(rotations, 3), frames);
+            end
+            if asChannel
+                return;
+            end
+            cfg.combine = this.PassCombine;
+            channels = this.Channels;
+            if isempty(channels)
+                channels = {};
+            elseif ~iscell(channels)
+                if isscalar(channels)
+                    channels = {channels};
+                else
+                    list = cell(1, numel(channels));
+                    for c = 1:numel(channels)
+                        list{c} = channels(c);
+                    end
+                    channels = list;
+                end
+            end
+            cfg.channels = cell(1, numel(channels));
+            for c = 1:numel(channels)
+                try
+                    [ccfg, cids, cversions, cdata] = channels{c}.sceneCall(rotations, frames, true);
+                catch err
+                    error(err.identifier, 'Channels(%d).%s', c, err.message);
+                end
+                % The channel's volume indices into this call's one list of volumes.
+                for k = 1:numel(roles)
+                    index = ccfg.(roles{k});
+                    if index == 0
+                        continue;
+                    end
+                    at = find(ids == cids(index), 1);
+                    if isempty(at)
+                        ids(end + 1, 1) = cids(index);
+                        versions(end + 1, 1) = cversions(index);
+                        data{end + 1} = cdata{index};
+                        at = numel(ids);
+                    end
+                    ccfg.(roles{k}) = at;
+                end
+                cfg.channels{c} = ccfg;
             end
         end
     end

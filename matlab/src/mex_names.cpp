@@ -14,7 +14,8 @@ struct Name {
   std::string_view property;
 };
 
-// VolumeRender.m renders one pass (passes[0]) with one optional mask (masks[0]).
+// VolumeRender.m renders its own pass (passes[0]) with one optional mask (masks[0]), then its
+// Channels (passes[1], ...).
 constexpr Name kNames[] = {
     {"width", "ImageResolution(1)"},
     {"height", "ImageResolution(2)"},
@@ -79,6 +80,19 @@ bool is_word_char(char c) {
 std::string property_name(const std::string& argument) {
   for (const Name& n : kNames) {
     if (n.library == argument) return std::string(n.property);
+  }
+  // passes[k], k >= 1, is VolumeRender.Channels(k): its properties have the names of pass 0's.
+  if (argument.rfind("passes[", 0) == 0) {
+    const std::size_t close = argument.find(']');
+    const std::string index = argument.substr(7, close == std::string::npos ? 0 : close - 7);
+    if (close != std::string::npos && !index.empty() && index != "0" &&
+        index.find_first_not_of("0123456789") == std::string::npos) {
+      const std::string rest = argument.substr(close + 1);
+      const std::string inner = property_name("passes[0]" + rest);
+      const std::string channel = "Channels(" + index + ")";
+      if (inner == "VolumeRender") return channel;
+      return inner.rfind("passes[0]", 0) == 0 ? channel + rest : channel + "." + inner;
+    }
   }
   std::string light;
   if (light_name(argument, light)) return light;

@@ -152,6 +152,85 @@ void cmd_mem_info(const Call& c) {
 
 namespace {
 
+// One pass of a render call: the pass and its per-frame factors, from a cfg (the call's own,
+// or one of cfg.channels) whose role fields index `vols`.
+struct PassConfig {
+  volren::Pass pass;
+  std::vector<volren::Vec3> factors;
+  std::vector<volren::Vec3> mask_factors;
+  bool masked = false;
+};
+
+PassConfig read_pass(const mxArray* cfg, const std::vector<volren::Volume>& vols,
+                     std::size_t frames) {
+  const std::size_t count = vols.size();
+  PassConfig pc;
+  volren::Pass& pass = pc.pass;
+  const auto role = [&](const char* name) -> std::optional<volren::Volume> {
+    const std::size_t i = role_index(cfg, name, count);
+    if (i == 0) return std::nullopt;
+    return vols[i - 1];
+  };
+  pass.emission = role("emission");
+  pass.absorption = role("absorption");
+  if (auto r = role("reflection")) pass.reflection = *r;
+  pass.gradient_x = role("gradientX");
+  pass.gradient_y = role("gradientY");
+  pass.gradient_z = role("gradientZ");
+  pass.illumination = role("illumination");
+  const std::optional<volren::Volume> mask_volume = role("mask");
+
+  pass.color = vec3(finite_values(field(cfg, "color", "cfg"), "Color", 3));
+  pass.opacity_threshold =
+      static_cast<float>(scalar(field(cfg, "opacityThreshold", "cfg"), "OpacityThreshold"));
+  pass.element_size = vec3(finite_values(field(cfg, "elementSize", "cfg"), "ElementSizeUm", 3));
+  const double step = scalar(field(cfg, "step", "cfg"), "step");
+  if (step != 0) pass.step = static_cast<float>(step);
+  pass.allow_nonfinite = scalar(field(cfg, "allowNonFinite", "cfg"), "AllowNonFinite") != 0;
+  if (const mxArray* g = mxGetField(cfg, 0, "gradient")) {
+    pass.gradient_mode = volren::parse_gradient_mode(text(g, "cfg.gradient"), "cfg.gradient");
+  }
+
+  const mxArray* lights_arg = field(cfg, "lights", "cfg");
+  const std::vector<double> lights = doubles(lights_arg, "LightSources");
+  if (!lights.empty()) {
+    if (mxGetN(lights_arg) != 6) invalid("LightSources", "internal layout must be N x 6");
+    const std::size_t n = mxGetM(lights_arg);
+    for (std::size_t l = 0; l < n; ++l) {
+      volren::Light light;
+      light.position = {static_cast<float>(lights[l]), static_cast<float>(lights[l + n]),
+                        static_cast<float>(lights[l + 2 * n])};
+      light.color = {static_cast<float>(lights[l + 3 * n]), static_cast<float>(lights[l + 4 * n]),
+                     static_cast<float>(lights[l + 5 * n])};
+      pass.lights.push_back(light);
+    }
+  }
+
+  pc.factors = per_frame_rows(field(cfg, "factors", "cfg"), "factors", frames);
+  pc.mask_factors = per_frame_rows(field(cfg, "maskFactors", "cfg"), "maskFactors", frames);
+  if (mask_volume) {
+    const float t = static_cast<float>(scalar(field(cfg, "maskThreshold", "cfg"), "MaskThreshold"));
+    pass.masks.push_back({volren::Mask::threshold(*mask_volume, t), {}});
+    pc.masked = true;
+  }
+  return pc;
+}
+
+// The passes of a render call: cfg's own, then cfg.channels{1..N} (a cell of cfgs with the
+// pass fields; VolumeRender.Channels), combined as cfg.combine says ('sum' when absent).
+std::vector<PassConfig> read_passes(const mxArray* cfg, const std::vector<volren::Volume>& vols,
+                                    std::size_t frames) {
+  std::vector<PassConfig> out;
+  out.push_back(read_pass(cfg, vols, frames));
+  if (const mxArray* channels = mxGetField(cfg, 0, "channels")) {
+    if (!mxIsCell(channels)) invalid("Channels", "must be a cell of pass configurations");
+    for (std::size_t k = 0; k < mxGetNumberOfElements(channels); ++k) {
+      out.push_back(read_pass(mxGetCell(channels, k), vols, frames));
+    }
+  }
+  return out;
+}
+
 // volren_mex('render', handle, cfg, ids, versions, data1, ..., dataK)
 //   -> rgb (H x W x 3 [x n] single) [, alpha (H x W [x n] single)]
 // cfg (built by VolumeRender.m; world conventions already applied there):
@@ -161,7 +240,9 @@ namespace {
 //   gradientX, gradientY, gradientZ, illumination, mask (volume indices, 0 = none),
 //   maskThreshold, allowNonFinite, step (0 = the SPEC §4 default); optional: gradient
 //   ('on_the_fly' | 'on_the_fly_original', default 'on_the_fly'), windows (1 x K cell, one per
-//   data array: [] for none, [lo hi] or 'auto'; Volume::set_window, SPEC §1).
+//   data array: [] for none, [lo hi] or 'auto'; Volume::set_window, SPEC §1), channels (1 x N
+//   cell of cfgs holding the pass fields above, indexing the same volumes: further passes),
+//   combine ('sum' | 'composite', default 'sum'; docs/combine.md).
 void render_call(const Call& c) {
   c.outputs(2);
   RendererState& rs = renderer_for(c.at(0, "handle"));
@@ -217,55 +298,13 @@ void render_call(const Call& c) {
   }
   const std::size_t frames = rotations.size() / 9;
 
-  volren::Pass pass;
-  const auto role = [&](const char* name) -> std::optional<volren::Volume> {
-    const std::size_t i = role_index(cfg, name, count);
-    if (i == 0) return std::nullopt;
-    return vols[i - 1];
-  };
-  pass.emission = role("emission");
-  pass.absorption = role("absorption");
-  if (auto r = role("reflection")) pass.reflection = *r;
-  pass.gradient_x = role("gradientX");
-  pass.gradient_y = role("gradientY");
-  pass.gradient_z = role("gradientZ");
-  pass.illumination = role("illumination");
-  const std::optional<volren::Volume> mask_volume = role("mask");
-
-  pass.color = vec3(finite_values(field(cfg, "color", "cfg"), "Color", 3));
-  pass.opacity_threshold =
-      static_cast<float>(scalar(field(cfg, "opacityThreshold", "cfg"), "OpacityThreshold"));
-  pass.element_size = vec3(finite_values(field(cfg, "elementSize", "cfg"), "ElementSizeUm", 3));
-  const double step = scalar(field(cfg, "step", "cfg"), "step");
-  if (step != 0) pass.step = static_cast<float>(step);
-  pass.allow_nonfinite = scalar(field(cfg, "allowNonFinite", "cfg"), "AllowNonFinite") != 0;
-  if (const mxArray* g = mxGetField(cfg, 0, "gradient")) {
-    pass.gradient_mode = volren::parse_gradient_mode(text(g, "cfg.gradient"), "cfg.gradient");
+  std::vector<PassConfig> configs = read_passes(cfg, vols, frames);
+  volren::PassCombine combine = volren::PassCombine::sum;
+  if (const mxArray* m = mxGetField(cfg, 0, "combine")) {
+    combine = volren::parse_pass_combine(text(m, "PassCombine"), "PassCombine");
   }
-
-  const mxArray* lights_arg = field(cfg, "lights", "cfg");
-  const std::vector<double> lights = doubles(lights_arg, "LightSources");
-  if (!lights.empty()) {
-    if (mxGetN(lights_arg) != 6) invalid("LightSources", "internal layout must be N x 6");
-    const std::size_t n = mxGetM(lights_arg);
-    for (std::size_t l = 0; l < n; ++l) {
-      volren::Light light;
-      light.position = {static_cast<float>(lights[l]), static_cast<float>(lights[l + n]),
-                        static_cast<float>(lights[l + 2 * n])};
-      light.color = {static_cast<float>(lights[l + 3 * n]), static_cast<float>(lights[l + 4 * n]),
-                     static_cast<float>(lights[l + 5 * n])};
-      pass.lights.push_back(light);
-    }
-  }
-
-  const std::vector<volren::Vec3> factors =
-      per_frame_rows(field(cfg, "factors", "cfg"), "factors", frames);
-  const std::vector<volren::Vec3> mask_factors =
-      per_frame_rows(field(cfg, "maskFactors", "cfg"), "maskFactors", frames);
-  if (mask_volume) {
-    const float t = static_cast<float>(scalar(field(cfg, "maskThreshold", "cfg"), "MaskThreshold"));
-    pass.masks.push_back({volren::Mask::threshold(*mask_volume, t), {}});
-  }
+  std::vector<volren::Pass> passes;
+  for (const PassConfig& pc : configs) passes.push_back(pc.pass);
 
   volren::Camera camera;
   camera.focal_length = static_cast<float>(scalar(field(cfg, "focalLength", "cfg"), "FocalLength"));
@@ -300,14 +339,19 @@ void render_call(const Call& c) {
         camera.rotation.m[r][col] = static_cast<float>(rotations[f * 9 + r + 3 * col]);
       }
     }
-    pass.factors = {factors[f].x, factors[f].y, factors[f].z};
-    if (mask_volume)
-      pass.masks.front().factors = {mask_factors[f].x, mask_factors[f].y, mask_factors[f].z};
-    const std::span<const volren::Pass> passes(&pass, 1);
+    for (std::size_t k = 0; k < passes.size(); ++k) {
+      const PassConfig& pc = configs[k];
+      passes[k].factors = {pc.factors[f].x, pc.factors[f].y, pc.factors[f].z};
+      if (pc.masked) {
+        passes[k].masks.front().factors = {pc.mask_factors[f].x, pc.mask_factors[f].y,
+                                           pc.mask_factors[f].z};
+      }
+    }
     if (x_offset == 0) {
-      rs.renderer.render_into(passes, camera, width, height, image);
+      rs.renderer.render_into(passes, camera, width, height, image, combine);
     } else {
-      image = volren::render_stereo(rs.renderer, passes, camera, width, height, stereo_options);
+      image = volren::render_stereo(rs.renderer, passes, camera, width, height, stereo_options,
+                                    combine);
     }
     if (f == 0) {
       // Counted once the scene rendered: a failed render changes no bookkeeping.
