@@ -136,6 +136,22 @@ TEST(Combine, OnePassEqualsPlainRender) {
   EXPECT_LT(rel_diff(combined, plain), 1e-5);
 }
 
+// The march stops at the largest threshold: two slabs of a = 1 (a = 2 together) with tau 0.5
+// and 0.995; the centre ray's 7 samples reach S_a = 1 - exp(-14 step) = 0.989 without stopping.
+TEST(Combine, ThresholdIsTheLargest) {
+  const Volume one = Volume::constant(1.0f);
+  std::vector<Pass> passes = {plain_pass(one, one, {1, 0, 0}), plain_pass(one, one, {0, 1, 0})};
+  passes[0].opacity_threshold = 0.5f;
+  passes[1].opacity_threshold = 0.995f;
+  Renderer r = cpu_renderer();
+  const double step = 1.0 / (2.2 * std::sqrt(2.0));
+  const Image img = r.render(passes, Camera{}, 5, 5, PassCombine::composite);
+  EXPECT_NEAR(img.pixel(2, 2)[3], 1.0 - std::exp(-14.0 * step), 1e-6);
+  // Each pass alone stops at its own threshold: the first after 3 samples (0.28, 0.47, 0.62).
+  const Image first = r.render(passes[0], Camera{}, 5, 5);
+  EXPECT_NEAR(first.pixel(2, 2)[3], 1.0 - std::exp(-3.0 * step), 1e-6);
+}
+
 // A red opaque block in front of a green block: composite hides the green, sum shows both.
 TEST(Combine, FrontBlockHidesTheOneBehind) {
   const Dims d{8, 8, 16};

@@ -33,7 +33,7 @@ int public_rank(const std::string& name) {
       {"volume_ops.hpp", kModel}, {"renderer.hpp", kRender},    {"io.hpp", kIo},
       {"formats.hpp", kIo},       {"movie.hpp", kIo},           {"build_info.hpp", kIo},
       {"scene.hpp", kIo},         {"stereo.hpp", kFrames},      {"frames.hpp", kFrames},
-      {"volren.hpp", kFrontEnd},
+      {"combine.hpp", kRender},   {"volren.hpp", kFrontEnd},
   };
   const auto it = ranks.find(name);
   return it == ranks.end() ? -1 : it->second;

@@ -8,6 +8,8 @@
 // composite (integrate_ray with AllSamples), sample for sample.
 #pragma once
 
+#include <type_traits>
+
 #include "core/integrator.hpp"
 
 namespace volren::core {
