@@ -6,6 +6,7 @@
 #include "volren/build_info.hpp"
 #include "volren/camera.hpp"
 #include "volren/clipping.hpp"
+#include "volren/combine.hpp"
 #include "volren/config.hpp"
 #include "volren/error.hpp"
 #include "volren/formats.hpp"
