@@ -35,6 +35,7 @@ struct RenderCommand::Args {
   std::optional<int> width;
   std::optional<int> height;
   std::string view;
+  std::vector<std::string> colormaps;
   std::optional<double> azimuth;
   std::optional<double> elevation;
   std::optional<float> distance;
@@ -251,6 +252,9 @@ RenderCommand::RenderCommand(CLI::App& app) : args_(std::make_unique<Args>()) {
   view->excludes(azimuth)->excludes(elevation)->excludes(eye);
   eye->excludes(azimuth)->excludes(elevation)->excludes(distance);
   up->needs(eye);
+  command_->add_option("--colormap", a.colormaps,
+                       "NAME: every pass takes the built-in colormap NAME; I:NAME: pass I only "
+                       "(repeatable; docs/transfer.md)");
   command_->add_option("--frames", a.frames,
                        "Animated scenes: render frames A:B only (0-based, B excluded; A: and :B "
                        "allowed)");
@@ -322,6 +326,9 @@ int RenderCommand::run() const {
                 "\"image\": {\"width\": W, \"height\": H})");
   }
   apply_camera_flags(args, scene);
+  for (const std::string& c : args.colormaps) {
+    volren::apply_colormap_choice(scene.passes, c, "--colormap");
+  }
 
   const bool defaulted = args.output.empty();
   const fs::path out =

@@ -9,6 +9,7 @@
 add_library(volren STATIC
   model/animation.cpp
   model/camera.cpp
+  model/colormap_data.cpp
   model/echo.cpp
   model/error.cpp
   model/illumination.cpp
@@ -17,6 +18,7 @@ add_library(volren STATIC
   model/mask.cpp
   model/math.cpp
   model/phantom.cpp
+  model/transfer.cpp
   model/volume.cpp
   model/volume_ops.cpp
   render/occupancy_grid.cpp
@@ -32,6 +34,7 @@ add_library(volren STATIC
   io/scene.cpp
   io/scene_camera.cpp
   io/scene_file.cpp
+  io/scene_transfer.cpp
   io/scene_writer.cpp
   io/json_text.cpp
   io/json_fields.cpp
@@ -152,7 +155,8 @@ if(VOLREN_CUDA)
     set(CMAKE_CUDA20_STANDARD_COMPILE_OPTION "-std=c++20")
     set(CMAKE_CUDA20_EXTENSION_COMPILE_OPTION "-std=c++20")
   endif()
-  target_sources(volren PRIVATE cuda/cuda_backend.cu cuda/device_cache.cu cuda/occupancy.cu)
+  target_sources(volren PRIVATE cuda/cuda_backend.cu cuda/device_cache.cu cuda/occupancy.cu
+                                cuda/transfer_tables.cu)
   target_compile_options(volren PRIVATE
     $<$<COMPILE_LANGUAGE:CUDA>:--expt-relaxed-constexpr -Xcompiler=-Wall,-Wextra -lineinfo>)
   set_target_properties(volren PROPERTIES CUDA_SEPARABLE_COMPILATION OFF)

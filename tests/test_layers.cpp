@@ -34,6 +34,7 @@ int public_rank(const std::string& name) {
       {"formats.hpp", kIo},       {"movie.hpp", kIo},           {"build_info.hpp", kIo},
       {"scene.hpp", kIo},         {"stereo.hpp", kFrames},      {"frames.hpp", kFrames},
       {"volren.hpp", kFrontEnd},
+      {"transfer.hpp", kModel},
   };
   const auto it = ranks.find(name);
   return it == ranks.end() ? -1 : it->second;

@@ -9,6 +9,7 @@
 
 #include "volren/light.hpp"
 #include "volren/math.hpp"
+#include "volren/transfer.hpp"
 #include "volren/volume.hpp"
 
 namespace volren {
@@ -110,6 +111,16 @@ struct Pass {
   /// NaN/Inf voxels: false = error, true = warning with the count (they are
   /// then sampled as they are and may spread to pixels).
   bool allow_nonfinite = false;
+
+  // Transfer functions (docs/transfer.md) of the pass's value v (the emission sample; t = v
+  // through E's window, or E's automatic window when E has none).
+  /// The material colour becomes colormap(t) * C, for emission (f_e * colormap(t) * C instead of
+  /// e * C) and reflected light.
+  std::optional<Colormap> colormap;
+  /// The absorption becomes f_a * opacity(t) instead of f_a * A; values in [0, 1].
+  std::optional<OpacityCurve> opacity;
+  /// The absorption is multiplied by this curve of |grad v| (world units, SPEC §5).
+  std::optional<OpacityCurve> gradient_opacity;
 
   bool has_precomputed_gradient() const {
     return gradient_x.has_value() && gradient_y.has_value() && gradient_z.has_value();

@@ -83,6 +83,12 @@ struct MemoryReport {
   std::uint64_t upload_bytes = 0;
   std::size_t device_free_bytes = 0;
   std::size_t device_total_bytes = 0;
+
+  // Transfer tables on the device (docs/transfer.md): one per distinct map, cached by content;
+  // their bytes are part of buffer_bytes.
+  std::size_t transfer_table_count = 0;
+  std::size_t transfer_table_bytes = 0;
+  std::uint64_t transfer_table_uploads = 0;  ///< since the renderer was created
 };
 
 namespace detail {

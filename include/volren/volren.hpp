@@ -22,5 +22,6 @@
 #include "volren/renderer.hpp"
 #include "volren/scene.hpp"
 #include "volren/stereo.hpp"
+#include "volren/transfer.hpp"
 #include "volren/volume.hpp"
 #include "volren/volume_ops.hpp"

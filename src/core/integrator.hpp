@@ -8,6 +8,7 @@
 
 #include "core/kernel_params.hpp"
 #include "core/ray.hpp"
+#include "core/transfer.hpp"
 
 namespace volren::core {
 
@@ -123,17 +124,18 @@ VOLREN_HD_INLINE bool inside_mask(const MaskParams& M, const Sampler& S, Vec3 q,
   return (stack & 1u) != 0;
 }
 
-/// Colour s of the sample at world point p (SPEC §5) given its scaled emission
-/// e; f_r is the reflection factor in effect at the sample.
+/// Colour s of the sample of value v at world point p (SPEC §5); f_e and f_r are the emission
+/// and reflection factors in effect at the sample. The colour of v is material_color (a
+/// colormap's, or C).
 template <class Sampler>
 VOLREN_HD_INLINE Vec3 shade_sample(const PassParams& P, const Sampler& S, Vec3 p, Vec3 q, Vec3 eye,
-                                   float e, float f_r) {
-  Vec3 s = (e * P.step) * P.color;  // c_em = e * Delta * C
+                                   float v, float f_e, float f_r) {
+  Vec3 s = P.step * emission_color(P, S, v, f_e);  // c_em = e * Delta * C
   if (P.illuminate) {
     const float r = f_r * S.sample_reflection(q);
     if (r != 0.0f) {
       const Vec3 light = illumination_at(P, S, p, q, eye);
-      s = s + r * hadamard(light, P.color);
+      s = s + r * hadamard(light, material_color(P, S, v));
     }
   }
   return s;
@@ -215,7 +217,7 @@ VOLREN_HD_INLINE Rgba integrate_samples(const PassParams& P, const Sampler& S, c
         const int n = (iter.runs.run_end < k_end ? iter.runs.run_end : k_end) - k;
         const float a = P.f_a * iter.runs.run_a;
         if (a != 0.0f) {  // (a > 0: the host allows runs only then)
-          const Vec3 s = (P.f_e * iter.runs.run_e * dt) * P.color;
+          const Vec3 s = dt * emission_color(P, S, iter.runs.run_e, P.f_e);
           if (composite_uniform_run(a * dt, s, P.tau, n, acc)) break;
         }
         k += n - 1;
@@ -224,22 +226,21 @@ VOLREN_HD_INLINE Rgba integrate_samples(const PassParams& P, const Sampler& S, c
     }
     const Vec3 p = ray.origin + (t0 + static_cast<float>(k) * dt) * ray.dir;
     const Vec3 q = hadamard(p + P.box_half, inv_2b);
-    float e, a;
-    S.sample_emission_absorption(q, e, a);
-    a *= P.f_a;
+    float v, a;
+    S.sample_emission_absorption(q, v, a);
+    a = transfer_absorption(P, S, v, a, [&] { return gradient_at(P, S, q); });
     // alpha = 1 - exp(0) = 0 exactly: the sample cannot change S.
     if (a == 0.0f) continue;
-    const float e_raw = e;
-    e *= P.f_e;
+    float f_e = P.f_e;
     float f_r = P.f_r;
-    if (P.mask.program_length > 0 && inside_mask(P.mask, S, q, e_raw)) {
+    if (P.mask.program_length > 0 && inside_mask(P.mask, S, q, v)) {
       a *= P.mask.f_a;
       if (a == 0.0f) continue;
-      e *= P.mask.f_e;
+      f_e *= P.mask.f_e;
       f_r *= P.mask.f_r;
     }
     const float alpha = opacity_of(a * dt);
-    const Vec3 s = shade_sample(P, S, p, q, ray.origin, e, f_r);
+    const Vec3 s = shade_sample(P, S, p, q, ray.origin, v, f_e, f_r);
     const float w = (1.0f - acc.a) * alpha;
     acc.r += w * s.x;
     acc.g += w * s.y;

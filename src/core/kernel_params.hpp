@@ -56,6 +56,17 @@ struct MaskParams {
 /// never overflow (float rounding far from the box can inflate t1 - t0).
 constexpr int kMaxSamplesPerRay = 1 << 24;
 
+/// A pass's transfer functions (docs/transfer.md, core/transfer.hpp). The tables themselves are
+/// the sampler's (host arrays on the CPU, 1-D textures on the GPU).
+struct TransferParams {
+  bool colormap = false;          ///< the material colour is cmap(t) * C
+  bool opacity = false;           ///< the absorption is f_a * opacity(t) instead of f_a * A
+  bool gradient_opacity = false;  ///< the absorption is multiplied by a curve of |grad v|
+  SampleWindow window{};          ///< t = window(v): E's automatic window when E has none
+  float gradient_inv_end = 1.0f;  ///< 1 / the gradient curve's last value (its table's end)
+  int table_size = 2;             ///< entries per table (kTransferTableSize)
+};
+
 /// SPEC §2-6 parameters of one pass. Light list lives in memory the backend
 /// owns (host array for the CPU, device buffer for CUDA).
 struct PassParams {
@@ -76,12 +87,16 @@ struct PassParams {
   MaskParams mask;
   bool precomputed_gradient;  ///< sample Gx, Gy, Gz instead of central differences
   bool illuminate;            ///< an illumination table and at least one light exist
+
+  // Transfer functions (colormap, opacity curves).
+  TransferParams transfer;
 };
 
 static_assert(std::is_trivially_copyable_v<CameraParams>);
 static_assert(std::is_trivially_copyable_v<PassParams>);
 static_assert(std::is_trivially_copyable_v<MaskParams>);
 static_assert(std::is_trivially_copyable_v<SampleWindow>);
+static_assert(std::is_trivially_copyable_v<TransferParams>);
 
 /// Premultiplied RGBA accumulator.
 struct Rgba {

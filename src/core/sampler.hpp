@@ -9,6 +9,7 @@
 #include <cstdint>
 
 #include "core/kernel_params.hpp"
+#include "core/transfer.hpp"
 #include "volren/volume.hpp"
 
 // The host's SSE2 blend of float volumes (x86-64 always has SSE2); device
@@ -237,6 +238,7 @@ struct SoftwareSamplerT {
   VolumeView illumination;
   VolumeView mask[kMaxMaskLeaves];
   bool absorption_is_emission = false;  ///< one fetch serves both roles
+  TransferTables transfer;              ///< the pass's colormap and opacity tables
 
   VOLREN_HD_INLINE float sample_emission(Vec3 q) const { return sample_trilinear(emission, q); }
   /// (E(q + dq.x*e_x) - E(q - dq.x*e_x), likewise y, z): the central
@@ -266,6 +268,12 @@ struct SoftwareSamplerT {
     return sample_trilinear(illumination, q);
   }
   VOLREN_HD_INLINE float sample_mask(int leaf, Vec3 q) const { return sample_trilinear(mask[leaf], q); }
+  /// The transfer tables at texture coordinate u (core::table_coordinate).
+  VOLREN_HD_INLINE Vec3 sample_colormap(float u) const { return transfer.colormap_at(u); }
+  VOLREN_HD_INLINE float sample_opacity(float u) const { return transfer.opacity_at(u); }
+  VOLREN_HD_INLINE float sample_gradient_opacity(float u) const {
+    return transfer.gradient_opacity_at(u);
+  }
 };
 
 /// The float32 instance, used where the emission type is float (tests, tools).

@@ -91,6 +91,10 @@ core::SoftwareSamplerT<TE> make_sampler(const Pass& pass) {
     s.gradient[2] = view_of(*pass.gradient_z);
   }
   if (pass.illumination) s.illumination = view_of(*pass.illumination);
+  s.transfer.n = kTransferTableSize;
+  if (pass.colormap) s.transfer.colormap = pass.colormap->table().data();
+  if (pass.opacity) s.transfer.opacity = pass.opacity->table().data();
+  if (pass.gradient_opacity) s.transfer.gradient_opacity = pass.gradient_opacity->table().data();
   if (!pass.masks.empty()) {
     const auto& leaves = pass.masks.front().mask.leaves();
     for (std::size_t l = 0; l < leaves.size(); ++l) s.mask[l] = view_of(leaves[l].volume);
@@ -120,9 +124,10 @@ class CpuBackend final : public BackendImpl {
       const core::UniformRuns runs = uniform_runs_
                                          ? core::uniform_runs_for(*pp.pass, params, core::kCellVoxels)
                                          : core::UniformRuns{};
-      const core::SkipWithRuns iterator =
+      core::SkipWithRuns iterator =
           core::skip_with_runs(occupancy.view(), params.box_half, runs.emission,
                                runs.emission_constant, sample_window_of(*pp.pass->absorption));
+      if (!core::transfer_keeps_empty_space(params.transfer)) iterator.skip_empty = false;
       switch (pp.pass->emission->type()) {
         case SampleType::float32:
           render_pass(scene, params, make_sampler<float>(*pp.pass), iterator, out);

@@ -26,6 +26,7 @@
 #include "cuda/device_cache.cuh"
 #include "cuda/occupancy.cuh"
 #include "cuda/texture_sampler.cuh"
+#include "cuda/transfer_tables.cuh"
 #include "volren/error.hpp"
 
 namespace volren {
@@ -395,16 +396,19 @@ class CudaBackend final : public detail::BackendImpl {
     }
     std::size_t light_offset = 0;
     unsigned int* counter = task_counters_.data();
+    transfer_tables_.begin_frame();
     for (std::size_t i = 0; i < scene.passes.size(); ++i) {
       const detail::PreparedPass& p = scene.passes[i];
       core::PassParams params = p.params;
       params.lights = lights_.data() + light_offset;
       params.light_count = static_cast<int>(p.lights.size());
       light_offset += p.lights.size();
-      const TextureSampler sampler = make_sampler(p);
+      TextureSampler sampler = make_sampler(p);
+      bind_transfer_tables(*p.pass, sampler);
       const Volume& absorption = *p.pass->absorption;
       const auto occ = occupancy_.find(absorption.id());
-      const bool skip = skip_empty_space_ && !absorption.is_constant() && occ != occupancy_.end();
+      const bool skip = skip_empty_space_ && !absorption.is_constant() && occ != occupancy_.end() &&
+                        core::transfer_keeps_empty_space(params.transfer);
       const core::SampleWindow absorption_window = detail::sample_window_of(absorption);
       const core::UniformRuns runs =
           skip && uniform_runs_
@@ -468,6 +472,10 @@ class CudaBackend final : public detail::BackendImpl {
     std::size_t buffers =
         output_.bytes() + segment_out_.bytes() + lights_.bytes() + task_counters_.bytes();
     for (const auto& [id, occ] : occupancy_) buffers += occ.bytes();
+    buffers += transfer_tables_.bytes();
+    r.transfer_table_count = transfer_tables_.count();
+    r.transfer_table_bytes = transfer_tables_.bytes();
+    r.transfer_table_uploads = transfer_tables_.upload_count();
     r.buffer_bytes += buffers;
     r.resident_bytes += buffers;
     VOLREN_CUDA_CHECK(cudaMemGetInfo(&r.device_free_bytes, &r.device_total_bytes));
@@ -485,6 +493,7 @@ class CudaBackend final : public detail::BackendImpl {
   void release_all() noexcept {
     if (stream_) VOLREN_CUDA_CHECK_NOTHROW(cudaStreamSynchronize(stream_));
     if (cache_) cache_->release();
+    transfer_tables_.release();
     occupancy_.clear();
     output_.release();
     segment_out_.release();
@@ -591,6 +600,24 @@ class CudaBackend final : public detail::BackendImpl {
     return s;
   }
 
+  /// Points the sampler at the pass's transfer tables, uploading those not resident.
+  void bind_transfer_tables(const Pass& p, TextureSampler& s) {
+    if (p.colormap) {
+      s.colormap = transfer_tables_.texture(p.colormap->content_hash(), p.colormap->table().data(),
+                                            kTransferTableSize, 4, stream_);
+    }
+    if (p.opacity) {
+      s.opacity = transfer_tables_.texture(p.opacity->content_hash(), p.opacity->table().data(),
+                                           kTransferTableSize, 1, stream_);
+    }
+    if (p.gradient_opacity) {
+      s.gradient_opacity = transfer_tables_.texture(p.gradient_opacity->content_hash(),
+                                                    p.gradient_opacity->table().data(),
+                                                    kTransferTableSize, 1, stream_);
+    }
+  }
+
+  TransferTables transfer_tables_;                      ///< by content (transfer_tables.cuh)
   std::map<std::uint64_t, DeviceOccupancy> occupancy_;  ///< by absorption volume id
   bool skip_empty_space_ = true;
   bool uniform_runs_ = false;  ///< closed-form runs through uniform cells (VOLREN_CUDA_UNIFORM_RUNS)

@@ -38,6 +38,11 @@ struct TextureSampler {
   TextureRole illumination;
   TextureRole mask[core::kMaxMaskLeaves];
   bool absorption_is_emission = false;  ///< one fetch serves both roles
+  /// The pass's transfer tables (core/transfer.hpp) as 1-D textures: normalized coordinates,
+  /// linear filtering, clamp addressing, float4 (colormap) and float; 0 where the pass has none.
+  cudaTextureObject_t colormap = 0;
+  cudaTextureObject_t opacity = 0;
+  cudaTextureObject_t gradient_opacity = 0;
 
   __device__ __forceinline__ float sample_emission(Vec3 q) const { return emission.fetch(q); }
   /// (E(q + dq.x*e_x) - E(q - dq.x*e_x), likewise y, z): the central
@@ -59,6 +64,16 @@ struct TextureSampler {
     return illumination.fetch(q);
   }
   __device__ __forceinline__ float sample_mask(int leaf, Vec3 q) const { return mask[leaf].fetch(q); }
+  __device__ __forceinline__ Vec3 sample_colormap(float u) const {
+    const float4 c = tex1D<float4>(colormap, u);
+    return {c.x, c.y, c.z};
+  }
+  __device__ __forceinline__ float sample_opacity(float u) const {
+    return tex1D<float>(opacity, u);
+  }
+  __device__ __forceinline__ float sample_gradient_opacity(float u) const {
+    return tex1D<float>(gradient_opacity, u);
+  }
 };
 
 }  // namespace volren::cuda

@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "io/json_fields.hpp"
+#include "io/scene_transfer.hpp"
 #include "io/scene_animation.hpp"
 #include "io/scene_camera.hpp"
 #include "io/scene_document.hpp"
@@ -350,7 +351,7 @@ Pass parse_pass(const json& j, const std::string& path,
   check_keys(j, path,
              {"emission", "absorption", "reflection", "illumination", "factors", "color",
               "opacity_threshold", "element_size", "gradient", "step", "lights", "mask",
-              "allow_nonfinite"});
+              "allow_nonfinite", "colormap", "opacity", "gradient_opacity"});
   Pass pass;
   pass.emission = volume_ref(require(j, path, "emission"), member(path, "emission"), volumes);
   pass.absorption = volume_ref(require(j, path, "absorption"), member(path, "absorption"), volumes);
@@ -410,6 +411,7 @@ Pass parse_pass(const json& j, const std::string& path,
   if (const json* v = find(j, "allow_nonfinite")) {
     pass.allow_nonfinite = json_fields::boolean(*v, member(path, "allow_nonfinite"));
   }
+  scene_detail::parse_pass_transfer(j, path, pass);
   check_finite_voxels(pass, j, path, volumes);
   return pass;
 }

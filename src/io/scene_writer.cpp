@@ -20,6 +20,7 @@
 
 #include "io/json_fields.hpp"
 #include "io/json_text.hpp"
+#include "io/scene_transfer.hpp"
 #include "io/volume_sources.hpp"
 #include "volren/error.hpp"
 #include "volren/io.hpp"
@@ -496,6 +497,7 @@ class Writer {
       o.add("mask", std::move(m));
     }
     if (p.allow_nonfinite) o.add("allow_nonfinite", boolean(true));
+    scene_detail::write_pass_transfer(p, path, o);
     return o;
   }
 

@@ -133,6 +133,7 @@ OccupancyData build_occupancy(const Volume& volume, const ParallelFor& parallel_
 UniformRuns uniform_runs_for(const Pass& pass, const PassParams& params, int cell_voxels) {
   UniformRuns runs;
   if (params.mask.program_length > 0 || !(params.f_a > 0.0f)) return runs;
+  if (!transfer_keeps_uniform_runs(params.transfer)) return runs;
   const Volume& e = *pass.emission;
   const Volume& a = *pass.absorption;
   if (params.illuminate) {

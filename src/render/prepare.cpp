@@ -116,6 +116,32 @@ void warn_extent_mismatch(std::span<const Pass> passes, const std::function<void
 
 }  // namespace
 
+core::TransferParams transfer_params(const Pass& pass, const std::string& at) {
+  core::TransferParams t;
+  t.table_size = kTransferTableSize;
+  t.colormap = pass.colormap.has_value();
+  t.opacity = pass.opacity.has_value();
+  t.gradient_opacity = pass.gradient_opacity.has_value();
+  if (pass.opacity) {
+    const std::vector<OpacityPoint>& points = pass.opacity->points();
+    for (std::size_t k = 0; k < points.size(); ++k) {
+      if (!(points[k].value <= 1.0f)) {
+        fail(at + ".opacity[" + std::to_string(k) + "].value",
+             "must be in [0, 1] (the value t of docs/transfer.md), got " + str(points[k].value));
+      }
+    }
+  }
+  if (pass.gradient_opacity) t.gradient_inv_end = 1.0f / pass.gradient_opacity->table_end();
+  // t = v where E has a window (v is in [0, 1] already); E's automatic window otherwise.
+  if ((t.colormap || t.opacity) && pass.emission && !pass.emission->effective_window()) {
+    const Window w = pass.emission->auto_window();
+    t.window.on = true;
+    t.window.lo = static_cast<float>(w.lo);
+    t.window.inv_width = static_cast<float>(1.0 / (w.hi - w.lo));
+  }
+  return t;
+}
+
 PreparedScene prepare_scene(std::span<const Pass> passes, const Camera& camera, int width,
                             int height, int max_image_dimension,
                             const std::function<void(Warning)>& warn) {
@@ -280,6 +306,7 @@ PreparedScene prepare_scene(std::span<const Pass> passes, const Camera& camera, 
     p.mask = mask;
     p.precomputed_gradient = pass.has_precomputed_gradient();
     p.illuminate = illuminate;
+    p.transfer = transfer_params(pass, at);
     scene.passes.push_back(std::move(pp));
   }
   warn_extent_mismatch(passes, warn);

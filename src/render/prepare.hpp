@@ -22,6 +22,11 @@ Vec3 box_half_extent(const Dims& n, Vec3 spacing);
 
 core::CameraParams make_camera_params(const Camera& camera, int width, int height);
 
+/// A pass's transfer functions as the integrator sees them (docs/transfer.md): t's window (E's
+/// automatic window when E has none) and the table size. Throws Error naming `at`.opacity[k].value
+/// when an opacity curve's value lies above 1.
+core::TransferParams transfer_params(const Pass& pass, const std::string& at);
+
 /// Validates everything and builds the PreparedScene. Throws Error naming the
 /// argument (e.g. "passes[1].opacity_threshold"); calls `warn` for problems
 /// that do not stop the render. Nothing is modified on failure.
