@@ -49,6 +49,9 @@ classdef VolumeRender < handle
     %                          multipliers inside the mask (a fade without
     %                          changing Data: SPEC §13) [1]
     %     AllowNonFinite     - NaN/Inf voxels warn instead of failing [false]
+    %     Colormap           - N x 3 RGB rows or a name ('viridis', 'magma', ...) [[]]
+    %     Alphamap           - absorption per value: N values or N x 2 [t a] rows [[]]
+    %     DataLimits         - [lo hi] window of VolumeEmission for both maps [[]]
     %
     %   VolumeRender methods:
     %     render               - render an image (H x W x 3 single)
@@ -140,6 +143,26 @@ classdef VolumeRender < handle
         MaskFactorReflection = 1.0;
         % AllowNonFinite  true: NaN/Inf voxels give a warning instead of an error.
         AllowNonFinite = false;
+    end
+
+    % Transfer functions (docs/transfer.md): colour and absorption from the emission value,
+    % measured as t in [0, 1] through DataLimits (or the emission volume's automatic window).
+    properties
+        % Colormap  Colour per value t: an N x 3 matrix of RGB rows (N >= 2, spread evenly over
+        %   [0, 1], as MATLAB's colormap arrays), or a built-in name: 'grey' ('gray'),
+        %   'viridis', 'magma', 'inferno', 'plasma', 'cividis', 'green', 'magenta', 'cyan',
+        %   'red', 'blue', 'yellow', 'fire'. It replaces the role of Color (which still
+        %   multiplies) for emission and reflected light. [] = no colormap.
+        Colormap = [];
+        % Alphamap  Absorption per value t, replacing VolumeAbsorption's samples: a vector of
+        %   N >= 2 values >= 0 spread evenly over [0, 1] (as MATLAB's alphamap), or an N x 2
+        %   matrix of [t absorption] rows with t increasing in [0, 1]. FactorAbsorption still
+        %   multiplies. [] = the absorption volume.
+        Alphamap = [];
+        % DataLimits  [lo hi]: the window of VolumeEmission, t = clamp((v - lo)/(hi - lo), 0, 1)
+        %   (in every role that volume fills). [] = no window; the colormap and alphamap then
+        %   use the emission volume's automatic window (0.5th to 99.5th percentile).
+        DataLimits = [];
     end
 
     properties (SetAccess = private, Hidden = true)
@@ -419,6 +442,43 @@ classdef VolumeRender < handle
             end
         end
 
+        function set.Colormap(this, v)
+            if ischar(v)
+                this.Colormap = v;   % the name is checked by the library when rendering
+                return;
+            end
+            if ~isempty(v) && (~isnumeric(v) || ~isreal(v) || size(v, 2) ~= 3 || size(v, 1) < 2 ...
+                               || ndims(v) ~= 2 || any(~isfinite(v(:))) || any(v(:) < 0))
+                error('volren:invalidArgument', ...
+                      'Colormap must be a name or an N x 3 matrix (N >= 2) of finite RGB >= 0');
+            end
+            this.Colormap = double(v);
+        end
+
+        function set.Alphamap(this, v)
+            if ~isempty(v)
+                ok = isnumeric(v) && isreal(v) && ndims(v) == 2 && all(isfinite(v(:))) && ...
+                     ((isvector(v) && numel(v) >= 2) || (size(v, 2) == 2 && size(v, 1) >= 2));
+                rows = ok && size(v, 1) >= 2 && size(v, 2) == 2;
+                if rows && (any(v(:, 1) > 1) || any(diff(v(:, 1)) <= 0))
+                    ok = false;   % [t absorption] rows need increasing t in [0, 1]
+                end
+                if ~ok || any(v(:) < 0)
+                    error('volren:invalidArgument', ...
+                          ['Alphamap must be a vector of N >= 2 finite values >= 0 or an ', ...
+                           'N x 2 matrix of [t absorption] rows, t increasing in [0, 1]']);
+                end
+            end
+            this.Alphamap = double(v);
+        end
+
+        function set.DataLimits(this, v)
+            if ~isempty(v) && (~isnumeric(v) || numel(v) ~= 2 || any(~isfinite(v)) || ~(v(1) < v(2)))
+                error('volren:invalidArgument', 'DataLimits must be [lo hi] with lo < hi, or []');
+            end
+            this.DataLimits = double(v(:)');
+        end
+
         function set.ElementSizeUm(this, v)
             v = VolumeRender.realVector3(v, 'ElementSizeUm');
             if any(v <= 0)
@@ -593,6 +653,23 @@ classdef VolumeRender < handle
             end
             cfg.allowNonFinite = double(this.AllowNonFinite);
             cfg.step = 0;
+            % Transfer functions: evenly spread rows become [position ...] points.
+            if ischar(this.Colormap)
+                cfg.colormap = this.Colormap;
+            elseif ~isempty(this.Colormap)
+                n = size(this.Colormap, 1);
+                cfg.colormap = [linspace(0, 1, n)', this.Colormap];
+            end
+            if size(this.Alphamap, 1) >= 2 && size(this.Alphamap, 2) == 2
+                cfg.opacity = this.Alphamap;   % [t absorption] rows
+            elseif ~isempty(this.Alphamap)
+                n = numel(this.Alphamap);
+                cfg.opacity = [linspace(0, 1, n)', this.Alphamap(:)];
+            end
+            if ~isempty(this.DataLimits)
+                cfg.windows = cell(1, numel(ids));
+                cfg.windows{cfg.emission} = this.DataLimits;
+            end
             if frames ~= size(rotations, 3)
                 error('volren:internal', 'VolumeRender: %d rotations for %d frames', ...
                       size(rotations, 3), frames);

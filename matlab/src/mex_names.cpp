@@ -42,6 +42,8 @@ constexpr Name kNames[] = {
     {"passes[0].factors.absorption", "FactorAbsorption"},
     {"passes[0].factors.reflection", "FactorReflection"},
     {"passes[0].color", "Color"},
+    {"passes[0].colormap", "Colormap"},
+    {"passes[0].opacity", "Alphamap"},
     {"passes[0].masks", "VolumeMask"},
     {"passes[0].masks[0].mask", "VolumeMask"},
     {"passes[0].masks[0].mask.leaves[0].threshold", "MaskThreshold"},

@@ -161,7 +161,8 @@ namespace {
 //   gradientX, gradientY, gradientZ, illumination, mask (volume indices, 0 = none),
 //   maskThreshold, allowNonFinite, step (0 = the SPEC §4 default); optional: gradient
 //   ('on_the_fly' | 'on_the_fly_original', default 'on_the_fly'), windows (1 x K cell, one per
-//   data array: [] for none, [lo hi] or 'auto'; Volume::set_window, SPEC §1).
+//   data array: [] for none, [lo hi] or 'auto'; Volume::set_window, SPEC §1), colormap (a name
+//   or N x 4 [position r g b]), opacity (N x 2 [value opacity]) (docs/transfer.md).
 void render_call(const Call& c) {
   c.outputs(2);
   RendererState& rs = renderer_for(c.at(0, "handle"));
@@ -241,6 +242,34 @@ void render_call(const Call& c) {
   pass.allow_nonfinite = scalar(field(cfg, "allowNonFinite", "cfg"), "AllowNonFinite") != 0;
   if (const mxArray* g = mxGetField(cfg, 0, "gradient")) {
     pass.gradient_mode = volren::parse_gradient_mode(text(g, "cfg.gradient"), "cfg.gradient");
+  }
+  // Transfer functions (docs/transfer.md): colormap (a name or N x 4 [position r g b] rows) and
+  // opacity (N x 2 [value opacity] rows); the library validates the points.
+  if (const mxArray* m = mxGetField(cfg, 0, "colormap")) {
+    if (mxIsChar(m)) {
+      pass.colormap = volren::Colormap::named(text(m, "Colormap"), "Colormap");
+    } else {
+      const std::vector<double> v = doubles(m, "Colormap");
+      const std::size_t n = mxGetM(m);
+      if (mxGetN(m) != 4 || v.size() != 4 * n) invalid("Colormap", "internal layout must be N x 4");
+      std::vector<volren::ColorPoint> points;
+      for (std::size_t i = 0; i < n; ++i) {
+        points.push_back({static_cast<float>(v[i]),
+                          {static_cast<float>(v[i + n]), static_cast<float>(v[i + 2 * n]),
+                           static_cast<float>(v[i + 3 * n])}});
+      }
+      pass.colormap = volren::Colormap::from_points(std::move(points), "Colormap");
+    }
+  }
+  if (const mxArray* o = mxGetField(cfg, 0, "opacity")) {
+    const std::vector<double> v = doubles(o, "Alphamap");
+    const std::size_t n = mxGetM(o);
+    if (mxGetN(o) != 2 || v.size() != 2 * n) invalid("Alphamap", "internal layout must be N x 2");
+    std::vector<volren::OpacityPoint> points;
+    for (std::size_t i = 0; i < n; ++i) {
+      points.push_back({static_cast<float>(v[i]), static_cast<float>(v[i + n])});
+    }
+    pass.opacity = volren::OpacityCurve::from_points(std::move(points), "Alphamap");
   }
 
   const mxArray* lights_arg = field(cfg, "lights", "cfg");

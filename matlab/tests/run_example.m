@@ -33,6 +33,8 @@ function run_example(file, data, outdir)
         case 'example_stereo'
             expected = {'stereo_anaglyph.png', image; ...
                         'stereo_side_by_side.png', [image(1), 2 * image(2)]};
+        case 'example_colormap'
+            expected = {'colormap_magma.png', image; 'colormap_rows.png', image};
         otherwise
             error('volren:invalidArgument', 'run_example: no expectations for %s', name);
     end
