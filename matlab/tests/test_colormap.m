@@ -71,3 +71,12 @@
 %!error id=volren:invalidArgument r = VolumeRender(); r.Alphamap = [0 1; 2 1];
 %!error id=volren:invalidArgument r = VolumeRender(); r.DataLimits = [2 1];
 %!error <Colormap.*unknown colormap> r = ramp_scene(); r.Colormap = 'jet'; r.render();
+
+%!test  % the MATLAB example of docs/transfer.md runs as written
+%! root = fileparts(fileparts(which('volren_setup')));
+%! text = fileread(fullfile(root, 'docs', 'transfer.md'));
+%! blocks = regexp(text, '```matlab\n(.*?)```', 'tokens');
+%! assert(numel(blocks), 1);
+%! eval(blocks{1}{1});
+%! assert(size(img), [128 128 3]);
+%! assert(max(img(:)) > 0);
