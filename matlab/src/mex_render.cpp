@@ -241,6 +241,34 @@ PassConfig read_pass(const mxArray* cfg, const std::vector<volren::Volume>& vols
     pass.clipping = clipping_of(mxGetField(cfg, 0, "clipPlanes"), mxGetField(cfg, 0, "clipBoxes"),
                                 units ? text(units, "ClipUnits") : std::string("box"));
   }
+  // Transfer functions (docs/transfer.md): colormap (a name or N x 4 [position r g b] rows) and
+  // opacity (N x 2 [value opacity] rows); the library validates the points.
+  if (const mxArray* m = mxGetField(cfg, 0, "colormap")) {
+    if (mxIsChar(m)) {
+      pass.colormap = volren::Colormap::named(text(m, "Colormap"), "Colormap");
+    } else {
+      const std::vector<double> v = doubles(m, "Colormap");
+      const std::size_t n = mxGetM(m);
+      if (mxGetN(m) != 4 || v.size() != 4 * n) invalid("Colormap", "internal layout must be N x 4");
+      std::vector<volren::ColorPoint> points;
+      for (std::size_t i = 0; i < n; ++i) {
+        points.push_back({static_cast<float>(v[i]),
+                          {static_cast<float>(v[i + n]), static_cast<float>(v[i + 2 * n]),
+                           static_cast<float>(v[i + 3 * n])}});
+      }
+      pass.colormap = volren::Colormap::from_points(std::move(points), "Colormap");
+    }
+  }
+  if (const mxArray* o = mxGetField(cfg, 0, "opacity")) {
+    const std::vector<double> v = doubles(o, "Alphamap");
+    const std::size_t n = mxGetM(o);
+    if (mxGetN(o) != 2 || v.size() != 2 * n) invalid("Alphamap", "internal layout must be N x 2");
+    std::vector<volren::OpacityPoint> points;
+    for (std::size_t i = 0; i < n; ++i) {
+      points.push_back({static_cast<float>(v[i]), static_cast<float>(v[i + n])});
+    }
+    pass.opacity = volren::OpacityCurve::from_points(std::move(points), "Alphamap");
+  }
 
   const mxArray* lights_arg = field(cfg, "lights", "cfg");
   const std::vector<double> lights = doubles(lights_arg, "LightSources");
@@ -292,9 +320,10 @@ std::vector<PassConfig> read_passes(const mxArray* cfg, const std::vector<volren
 //   maskThreshold, allowNonFinite, step (0 = the SPEC §4 default); optional: gradient
 //   ('on_the_fly' | 'on_the_fly_original', default 'on_the_fly'), windows (1 x K cell, one per
 //   data array: [] for none, [lo hi] or 'auto'; Volume::set_window, SPEC §1), clipPlanes,
-//   clipBoxes, clipUnits (clipping_of; default none), channels (1 x N cell of cfgs holding the
-//   pass fields above, indexing the same volumes: further passes), combine ('sum' |
-//   'composite', default 'sum'; docs/combine.md).
+//   clipBoxes, clipUnits (clipping_of; default none), colormap (a name or N x 4
+//   [position r g b]), opacity (N x 2 [value opacity]) (docs/transfer.md), channels (1 x N cell
+//   of cfgs holding the pass fields above, indexing the same volumes: further passes), combine
+//   ('sum' | 'composite', default 'sum'; docs/combine.md).
 void render_call(const Call& c) {
   c.outputs(2);
   RendererState& rs = renderer_for(c.at(0, "handle"));

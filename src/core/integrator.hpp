@@ -8,6 +8,7 @@
 
 #include "core/kernel_params.hpp"
 #include "core/ray.hpp"
+#include "core/transfer.hpp"
 
 namespace volren::core {
 
@@ -123,45 +124,45 @@ VOLREN_HD_INLINE bool inside_mask(const MaskParams& M, const Sampler& S, Vec3 q,
   return (stack & 1u) != 0;
 }
 
-/// Colour s of the sample at world point p (SPEC §5) given its scaled emission
-/// e; f_r is the reflection factor in effect at the sample.
+/// Colour s of the sample of value v at world point p (SPEC §5); f_e and f_r are the emission
+/// and reflection factors in effect at the sample. The colour of v is material_color (a
+/// colormap's, or C).
 template <class Sampler>
 VOLREN_HD_INLINE Vec3 shade_sample(const PassParams& P, const Sampler& S, Vec3 p, Vec3 q, Vec3 eye,
-                                   float e, float f_r) {
-  Vec3 s = (e * P.step) * P.color;  // c_em = e * Delta * C
+                                   float v, float f_e, float f_r) {
+  Vec3 s = P.step * emission_color(P, S, v, f_e);  // c_em = e * Delta * C (SPEC §5), or the map's
   if (P.illuminate) {
     const float r = f_r * S.sample_reflection(q);
     if (r != 0.0f) {
       const Vec3 light = illumination_at(P, S, p, q, eye);
-      s = s + r * hadamard(light, P.color);
+      s = s + r * hadamard(light, material_color(P, S, v));
     }
   }
   return s;
 }
 
 /// One sample of pass P at world point p, box coordinates q (SPEC §5): its
-/// absorption a = f_a * A(q) and colour s, the mask's factors applied inside
-/// the mask. Returns false, leaving s unset, when a == 0: alpha = 1 - exp(0)
-/// = 0 exactly, so the sample cannot change S. The single-pass composite loop
-/// (integrate_samples) and the combined march (core/combine.hpp) both shade
+/// absorption a (f_a * A(q), or through the pass's opacity curves: transfer_absorption) and
+/// colour s, the mask's factors applied inside the mask. Returns false, leaving s unset, when
+/// a == 0: alpha = 1 - exp(0) = 0 exactly, so the sample cannot change S. The single-pass
+/// composite loop (integrate_samples) and the combined march (core/combine.hpp) both shade
 /// with this function.
 template <class Sampler>
 VOLREN_HD_INLINE bool absorption_and_colour(const PassParams& P, const Sampler& S, Vec3 p, Vec3 q,
                                             Vec3 eye, float& a, Vec3& s) {
-  float e;
-  S.sample_emission_absorption(q, e, a);
-  a *= P.f_a;
+  float v;
+  S.sample_emission_absorption(q, v, a);
+  a = transfer_absorption(P, S, v, a, [&] { return gradient_at(P, S, q); });
   if (a == 0.0f) return false;
-  const float e_raw = e;
-  e *= P.f_e;
+  float f_e = P.f_e;
   float f_r = P.f_r;
-  if (P.mask.program_length > 0 && inside_mask(P.mask, S, q, e_raw)) {
+  if (P.mask.program_length > 0 && inside_mask(P.mask, S, q, v)) {
     a *= P.mask.f_a;
     if (a == 0.0f) return false;
-    e *= P.mask.f_e;
+    f_e *= P.mask.f_e;
     f_r *= P.mask.f_r;
   }
-  s = shade_sample(P, S, p, q, eye, e, f_r);
+  s = shade_sample(P, S, p, q, eye, v, f_e, f_r);
   return true;
 }
 
@@ -253,7 +254,7 @@ VOLREN_HD_INLINE Rgba integrate_samples(const PassParams& P, const Sampler& S, c
         const int n = (iter.runs.run_end < k_end ? iter.runs.run_end : k_end) - k;
         const float a = P.f_a * iter.runs.run_a;
         if (a != 0.0f) {  // (a > 0: the host allows runs only then)
-          const Vec3 s = (P.f_e * iter.runs.run_e * dt) * P.color;
+          const Vec3 s = dt * emission_color(P, S, iter.runs.run_e, P.f_e);
           if (composite_uniform_run(a * dt, s, P.tau, n, acc)) break;
         }
         k += n - 1;

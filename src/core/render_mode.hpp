@@ -10,12 +10,18 @@
 
 #include "core/integrator.hpp"
 #include "core/kernel_params.hpp"
+#include "core/transfer.hpp"
 
 namespace volren::core {
 
-/// The colour a value u is drawn with: u * C (u already holds f_e). The one place that maps a
-/// value to a colour for the modes.
-VOLREN_HD_INLINE Vec3 color_of_value(const PassParams& P, float u) { return u * P.color; }
+/// The colour a value u is drawn with: u * C (u already holds f_e), or with a colormap
+/// cmap(t(u)) * C, t the colormap's window (docs/transfer.md; material_color). The one place
+/// that maps a value to a colour for the modes.
+template <class Sampler>
+VOLREN_HD_INLINE Vec3 color_of_value(const PassParams& P, const Sampler& S, float u) {
+  if (!P.transfer.colormap) return u * P.color;
+  return material_color(P, S, u);
+}
 
 /// The value u of the sample at q, and the reflection factor in effect there (`f_r`).
 template <class Sampler>
@@ -56,7 +62,7 @@ VOLREN_HD_INLINE Rgba shade_isosurface(const PassParams& P, const Sampler& S, co
   const Vec3 p = ray.origin + t_hi * ray.dir;
   const Vec3 q = hadamard(p + P.box_half, inv_2b);
   (void)sample_value(P, S, q, f_r);  // the reflection factor at the hit (mask)
-  const Vec3 c = color_of_value(P, P.iso_level);
+  const Vec3 c = color_of_value(P, S, P.iso_level);
   Vec3 s = c;
   if (P.illuminate) {
     const float r = f_r * S.sample_reflection(q);
@@ -123,7 +129,7 @@ VOLREN_HD_INLINE Rgba integrate_mode(const PassParams& P, const Sampler& S, cons
     if (skipped) m = maximum ? (m > 0.0f ? m : 0.0f) : (m < 0.0f ? m : 0.0f);
     value = m;
   }
-  const Vec3 c = color_of_value(P, value);
+  const Vec3 c = color_of_value(P, S, value);
   return {c.x, c.y, c.z, 1.0f};
 }
 

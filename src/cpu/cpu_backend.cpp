@@ -94,6 +94,10 @@ core::SoftwareSamplerT<TE> make_sampler(const Pass& pass) {
     s.gradient[2] = view_of(*pass.gradient_z);
   }
   if (pass.illumination) s.illumination = view_of(*pass.illumination);
+  s.transfer.n = kTransferTableSize;
+  if (pass.colormap) s.transfer.colormap = pass.colormap->table().data();
+  if (pass.opacity) s.transfer.opacity = pass.opacity->table().data();
+  if (pass.gradient_opacity) s.transfer.gradient_opacity = pass.gradient_opacity->table().data();
   if (!pass.masks.empty()) {
     const auto& leaves = pass.masks.front().mask.leaves();
     for (std::size_t l = 0; l < leaves.size(); ++l) s.mask[l] = view_of(leaves[l].volume);

@@ -28,6 +28,7 @@
 #include "cuda/device_cache.cuh"
 #include "cuda/occupancy.cuh"
 #include "cuda/texture_sampler.cuh"
+#include "cuda/transfer_tables.cuh"
 #include "volren/error.hpp"
 
 namespace volren {
@@ -445,6 +446,7 @@ class CudaBackend final : public detail::BackendImpl {
       VOLREN_CUDA_CHECK(
           cudaMemsetAsync(task_counters_.data(), 0, counters * sizeof(unsigned int), stream_));
     }
+    transfer_tables_.begin_frame();
     if (combined) render_combined(scene);
     std::size_t light_offset = 0;
     std::size_t clip_offset = 0;
@@ -458,7 +460,8 @@ class CudaBackend final : public detail::BackendImpl {
       params.clips = clips_.data() + clip_offset;
       params.clip_count = static_cast<int>(p.clips.size());
       clip_offset += p.clips.size();
-      const TextureSampler sampler = make_sampler(p);
+      TextureSampler sampler = make_sampler(p);
+      bind_transfer_tables(*p.pass, sampler);
       // The composite skips cells of A that are all 0, the other modes cells of E.
       const bool composite = p.pass->mode == RenderMode::composite;
       const Volume& absorption = core::skip_volume(*p.pass);
@@ -548,6 +551,10 @@ class CudaBackend final : public detail::BackendImpl {
                           clips_.bytes() + task_counters_.bytes() + pass_params_.bytes() +
                           pass_samplers_.bytes();
     for (const auto& [id, occ] : occupancy_) buffers += occ.bytes();
+    buffers += transfer_tables_.bytes();
+    r.transfer_table_count = transfer_tables_.count();
+    r.transfer_table_bytes = transfer_tables_.bytes();
+    r.transfer_table_uploads = transfer_tables_.upload_count();
     r.buffer_bytes += buffers;
     r.resident_bytes += buffers;
     VOLREN_CUDA_CHECK(cudaMemGetInfo(&r.device_free_bytes, &r.device_total_bytes));
@@ -577,6 +584,7 @@ class CudaBackend final : public detail::BackendImpl {
       params.back().clip_count = static_cast<int>(p.clips.size());
       clip_offset += p.clips.size();
       samplers.push_back(make_sampler(p));
+      bind_transfer_tables(*p.pass, samplers.back());
     }
     pass_params_.reserve(params.size());
     pass_samplers_.reserve(samplers.size());
@@ -599,6 +607,7 @@ class CudaBackend final : public detail::BackendImpl {
   void release_all() noexcept {
     if (stream_) VOLREN_CUDA_CHECK_NOTHROW(cudaStreamSynchronize(stream_));
     if (cache_) cache_->release();
+    transfer_tables_.release();
     occupancy_.clear();
     output_.release();
     segment_out_.release();
@@ -710,6 +719,24 @@ class CudaBackend final : public detail::BackendImpl {
     return s;
   }
 
+  /// Points the sampler at the pass's transfer tables, uploading those not resident.
+  void bind_transfer_tables(const Pass& p, TextureSampler& s) {
+    if (p.colormap) {
+      s.colormap = transfer_tables_.texture(p.colormap->content_hash(), p.colormap->table().data(),
+                                            kTransferTableSize, 4, stream_);
+    }
+    if (p.opacity) {
+      s.opacity = transfer_tables_.texture(p.opacity->content_hash(), p.opacity->table().data(),
+                                           kTransferTableSize, 1, stream_);
+    }
+    if (p.gradient_opacity) {
+      s.gradient_opacity = transfer_tables_.texture(p.gradient_opacity->content_hash(),
+                                                    p.gradient_opacity->table().data(),
+                                                    kTransferTableSize, 1, stream_);
+    }
+  }
+
+  TransferTables transfer_tables_;                      ///< by content (transfer_tables.cuh)
   std::map<std::uint64_t, DeviceOccupancy> occupancy_;  ///< by id of core::skip_volume
   bool skip_empty_space_ = true;
   bool uniform_runs_ = false;  ///< closed-form runs through uniform cells (VOLREN_CUDA_UNIFORM_RUNS)

@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "io/json_fields.hpp"
+#include "io/scene_transfer.hpp"
 #include "io/scene_animation.hpp"
 #include "io/scene_camera.hpp"
 #include "io/scene_clipping.hpp"
@@ -369,7 +370,8 @@ Pass parse_pass(const json& j, const std::string& path,
   check_keys(j, path,
              {"emission", "absorption", "reflection", "illumination", "factors", "color",
               "opacity_threshold", "element_size", "gradient", "step", "lights", "mask",
-              "allow_nonfinite", "clip", "mode", "iso_level", "attenuation"});
+              "allow_nonfinite", "clip", "mode", "iso_level", "attenuation", "colormap", "opacity",
+              "gradient_opacity"});
   Pass pass;
   pass.emission = volume_ref(require(j, path, "emission"), member(path, "emission"), volumes);
   pass.absorption = volume_ref(require(j, path, "absorption"), member(path, "absorption"), volumes);
@@ -435,6 +437,7 @@ Pass parse_pass(const json& j, const std::string& path,
     scene_detail::parse_clip_list(*v, member(path, "clip"), pass.clipping);
   }
   parse_pass_mode(j, path, pass);
+  scene_detail::parse_pass_transfer(j, path, pass);
   check_finite_voxels(pass, j, path, volumes);
   return pass;
 }

@@ -20,6 +20,7 @@
 
 #include "io/json_fields.hpp"
 #include "io/json_text.hpp"
+#include "io/scene_transfer.hpp"
 #include "io/volume_sources.hpp"
 #include "volren/error.hpp"
 #include "volren/io.hpp"
@@ -577,6 +578,7 @@ class Writer {
     if (p.mode == RenderMode::attenuated_mip || p.attenuation != Pass{}.attenuation) {
       o.add("attenuation", num(p.attenuation, member(path, "attenuation")));
     }
+    scene_detail::write_pass_transfer(p, path, o);
     return o;
   }
 

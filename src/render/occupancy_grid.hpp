@@ -51,7 +51,8 @@ UniformRuns uniform_runs_for(const Pass& pass, const PassParams& params, int cel
 const Volume& skip_volume(const Pass& pass);
 
 /// Whether skipping the empty cells of skip_volume(pass) is exact for the pass's mode: always,
-/// except for an isosurface whose level is <= 0 (a value 0 would be a crossing there).
+/// except for a composite with an opacity curve (its absorption does not come from A) and an
+/// isosurface whose level is <= 0 (a value 0 would be a crossing there).
 bool may_skip_empty_cells(const Pass& pass);
 
 }  // namespace volren::core
