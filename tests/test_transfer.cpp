@@ -292,6 +292,41 @@ TEST(TransferRender, ConstantVolumeGivesTheMapsColourInClosedForm) {
   EXPECT_NEAR(px[3], 1.0 - std::pow(1.0 - alpha, n), 1e-5);
 }
 
+// The projection modes and the isosurface colour their value through the colormap
+// (docs/modes.md): a 16^3 ramp along z, v(voxel k) = k, windowed [0, 20], seen along +z
+// through the centre pixel of a 9 x 9 image. Its MIP is v = 15 (the far voxels), t = 0.75; its
+// MinIP v = 0; the isosurface of t = 0.5 is drawn flat (no lights) in the colour of its level.
+TEST(TransferRender, ModesColourTheirValueThroughTheColormap) {
+  std::vector<float> data(16 * 16 * 16);
+  for (std::size_t i = 0; i < data.size(); ++i) data[i] = static_cast<float>(i / 256);
+  Volume e = Volume::from_vector({16, 16, 16}, std::move(data));
+  e.set_window(Window{0.0, 20.0});
+  Pass p;
+  p.emission = e;
+  p.absorption = e;
+  p.color = {1.0f, 0.5f, 1.0f};
+  p.colormap = Colormap::from_points({{0.0f, {0, 0, 1}}, {1.0f, {1, 0, 0}}});
+  Renderer r = cpu();
+  const auto centre = [&](RenderMode mode) {
+    Pass q = p;
+    q.mode = mode;
+    q.iso_level = 0.5f;
+    const Image img = r.render(q, Camera{}, 9, 9);
+    const float* px = img.pixel(4, 4);
+    return std::vector<double>{px[0], px[1], px[2], px[3]};
+  };
+  const auto expect_rgba = [](const std::vector<double>& got, double t, const char* what) {
+    // cmap(t) = (t, 0, 1 - t), times C = (1, 0.5, 1); alpha 1.
+    EXPECT_NEAR(got[0], t, 1e-5) << what;
+    EXPECT_NEAR(got[1], 0.0, 1e-6) << what;
+    EXPECT_NEAR(got[2], 1.0 - t, 1e-5) << what;
+    EXPECT_EQ(got[3], 1.0) << what;
+  };
+  expect_rgba(centre(RenderMode::mip), 0.75, "mip");
+  expect_rgba(centre(RenderMode::minip), 0.0, "minip");
+  expect_rgba(centre(RenderMode::isosurface), 0.5, "isosurface");
+}
+
 TEST(TransferRender, SampleTypesRenderIdenticallyThroughAColormap) {
   std::vector<std::uint8_t> u8(18 * 14 * 12);
   for (std::size_t i = 0; i < u8.size(); ++i) u8[i] = static_cast<std::uint8_t>((i * 37) % 201);
