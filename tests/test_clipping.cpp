@@ -444,5 +444,76 @@ TEST(Clipping, BadClipObjectsAreErrorsNamingTheField) {
   EXPECT_EQ(p.offset, 0.25f);
 }
 
+// --- Clipping in the other rendering modes ---
+//
+// A 16^3 ramp along z, v(voxel k) = k, over the box [-1, 1]^3: inside the voxel centres the
+// trilinear sample at world z is 8z + 7.5 exactly, so the centre ray of far_camera() (along +z,
+// pixel (2, 2)) sees v(z) = 8z + 7.5 and each mode's value over a clipped interval [z0, z1] is
+// closed form: MIP v(z1), MinIP v(z0), average v((z0 + z1) / 2) (a linear ramp), within one step.
+
+double v_of_z(double z) { return 8.0 * z + 7.5; }
+
+Pass ramp_pass(RenderMode mode) {
+  std::vector<float> data(16 * 16 * 16);
+  for (std::size_t k = 0; k < 16; ++k) {
+    for (std::size_t i = 0; i < 16 * 16; ++i) data[k * 256 + i] = static_cast<float>(k);
+  }
+  Pass p;
+  p.emission = Volume::from_vector({16, 16, 16}, std::move(data));
+  p.absorption = p.emission;
+  p.step = kStep;
+  p.mode = mode;
+  return p;
+}
+
+const float* centre_pixel(const Image& img) { return img.pixel(kSize / 2, kSize / 2); }
+
+TEST(ClippedModes, MipMinipAndAverageSeeOnlyTheKeptInterval) {
+  const Camera cam = far_camera();
+  const double tol = 8.0 * kStep + 1e-4;  // one step of the ramp, plus float rounding
+  {
+    Pass p = ramp_pass(RenderMode::mip);
+    p.clipping.planes.push_back({{0.0f, 0.0f, -1.0f}, -0.25f});  // keeps z <= 0.25
+    const float* px = centre_pixel(render(p, cam, kSize, kSize));
+    EXPECT_NEAR(px[0], v_of_z(0.25), tol);
+    EXPECT_EQ(px[3], 1.0f);
+  }
+  {
+    Pass p = ramp_pass(RenderMode::minip);
+    p.clipping.planes.push_back({{0.0f, 0.0f, 1.0f}, -0.5f});  // keeps z >= -0.5
+    const float* px = centre_pixel(render(p, cam, kSize, kSize));
+    EXPECT_NEAR(px[0], v_of_z(-0.5), tol);
+  }
+  {
+    Pass p = ramp_pass(RenderMode::average);
+    p.clipping.planes.push_back({{0.0f, 0.0f, -1.0f}, -0.25f});
+    p.clipping.planes.push_back({{0.0f, 0.0f, 1.0f}, -0.5f});
+    const float* px = centre_pixel(render(p, cam, kSize, kSize));
+    EXPECT_NEAR(px[0], v_of_z(-0.125), tol);
+  }
+}
+
+TEST(ClippedModes, AnIsosurfaceBehindTheClipIsGoneAndOneInsideItIsCappedAtTheClip) {
+  const Camera cam = far_camera();
+  {
+    // The level 12 lies at z = 0.5625, behind the kept z <= 0.25: no crossing.
+    Pass p = ramp_pass(RenderMode::isosurface);
+    p.iso_level = 12.0f;
+    p.clipping.planes.push_back({{0.0f, 0.0f, -1.0f}, -0.25f});
+    const float* px = centre_pixel(render(p, cam, kSize, kSize));
+    EXPECT_EQ(px[3], 0.0f);
+  }
+  {
+    // The level 5 lies at z = -0.3125, in front of the kept z >= 0: the first kept sample is
+    // already inside, so the surface is drawn at the clip, flat in the colour of the level.
+    Pass p = ramp_pass(RenderMode::isosurface);
+    p.iso_level = 5.0f;
+    p.clipping.planes.push_back({{0.0f, 0.0f, 1.0f}, 0.0f});
+    const float* px = centre_pixel(render(p, cam, kSize, kSize));
+    EXPECT_EQ(px[3], 1.0f);
+    EXPECT_NEAR(px[0], 5.0, 1e-5);
+  }
+}
+
 }  // namespace
 }  // namespace volren
