@@ -1,7 +1,8 @@
 // CUDA backend benchmark over the SPEC §13 case study on the phantom (default
 // 800x500x500 float, 800x500 image): per-frame times for unchanged volumes and
 // for the fade with sub-box or full re-uploads, full-volume upload pageable vs
-// pinned, the whole two-channel movie, and the CPU backend as baseline.
+// pinned, the whole two-channel movie, the unchanged frames as a MIP and through a colormap,
+// and the CPU backend as baseline.
 // Results are recorded in bench/RESULTS.md and bench/history.md.
 //
 // Per-frame GPU times come from CUDA events the backend records on its stream
@@ -31,8 +32,8 @@
 #include <utility>
 #include <vector>
 
-#include "render/backend.hpp"
 #include "cuda/cuda_backend.hpp"
+#include "render/backend.hpp"
 #include "render/prepare.hpp"
 #include "volren/image_ops.hpp"
 #include "volren/volren.hpp"
@@ -487,6 +488,23 @@ int run(const Options& o) {
   }
   print_memory("(a)", bench.backend().memory_report(), n.count());
 
+  // (e), (f): the frames of (a) as a maximum intensity projection and composited through the
+  // viridis colormap (docs/modes.md, docs/transfer.md); nothing is uploaded after the first.
+  auto variant = [&](const char* name, const std::function<void(Pass&)>& edit) {
+    std::vector<Pass> passes = anatomy;
+    edit(passes[0]);
+    ModeResult r{name, {}};
+    for (int i = 0; i < o.warmup + o.frames; ++i) {
+      FrameSample s = bench.render(passes, movie_camera(1 + i % M, M), img);
+      if (i >= o.warmup) r.samples.push_back(s);
+    }
+    return std::make_pair(r, passes);
+  };
+  const auto [mip, mip_passes] =
+      variant("(e) MIP", [](Pass& p) { p.mode = volren::RenderMode::mip; });
+  const auto [cmap, colormap_passes] = variant(
+      "(f) colormap viridis", [](Pass& p) { p.colormap = volren::Colormap::named("viridis"); });
+
   // (b), (c): the fade section with sub-box or whole-volume change records.
   auto fade_mode = [&](const char* name, bool sub_box, Image& last) {
     ModeResult r{name, {}};
@@ -567,7 +585,7 @@ int run(const Options& o) {
 
   // CPU backend at the same settings: unchanged volumes, frames 1...
   std::vector<double> cpu_ms;
-  double cpu_err = -1.0;
+  double cpu_err = -1.0, mip_err = -1.0, colormap_err = -1.0;
   int cpu_threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   if (o.cpu_frames > 0) {
     std::memcpy(data.data(), orig.data(), brain.bytes());
@@ -588,6 +606,17 @@ int run(const Options& o) {
         cpu_err = relative_l2(g, cimg);
       }
     }
+    // One frame of (e) and (f) on both backends.
+    for (const auto& [passes, err] :
+         {std::pair{&mip_passes, &mip_err}, std::pair{&colormap_passes, &colormap_err}}) {
+      const auto scene =
+          volren::detail::prepare_scene(*passes, movie_camera(1, M), bench.width(), bench.height(),
+                                        cpu->max_image_dimension(), [](volren::Warning) {});
+      cpu->render(scene, cimg);
+      Image g;
+      (void)bench.render(*passes, movie_camera(1, M), g);
+      *err = relative_l2(g, cimg);
+    }
     std::printf("CPU backend: %s\n", cpu->device_name().c_str());
   }
 
@@ -596,8 +625,8 @@ int run(const Options& o) {
               prop.name, dims_text(n).c_str(), bench.width(), bench.height());
   std::printf("%-28s %9s %9s %9s %9s %9s %9s %9s\n", "mode (median of frames)", "kernel", "upload",
               "readback", "GPU frame", "wall", "edit", "MB up");
-  for (const ModeResult* m :
-       {static_cast<const ModeResult*>(&a), &b, &c, static_cast<const ModeResult*>(&d)}) {
+  for (const ModeResult* m : {static_cast<const ModeResult*>(&a), &b, &c,
+                              static_cast<const ModeResult*>(&d), &mip, &cmap}) {
     std::printf("%-28s %9.2f %9.2f %9.2f %9.2f %9.2f %9.2f %9.1f\n", m->name.c_str(),
                 m->med_gpu(&volren::detail::CudaFrameTimings::render_ms),
                 m->med_gpu(&volren::detail::CudaFrameTimings::upload_ms),
@@ -627,9 +656,14 @@ int run(const Options& o) {
         "CPU backend (%d threads) same settings, (a) frames: median %.0f ms/frame over %zu "
         "frames; CUDA vs CPU relative L2 %.2e\n",
         cpu_threads, median(cpu_ms), cpu_ms.size(), cpu_err);
+    std::printf("CUDA vs CPU relative L2, frame 1: (e) MIP %.2e, (f) colormap %.2e\n", mip_err,
+                colormap_err);
   }
   std::printf("fade sub-box vs full-upload images identical: %s\n", fade_identical ? "yes" : "NO");
-  return (fade_identical && movie_ok && (cpu_err < 0 || cpu_err < 1e-2)) ? 0 : 1;
+  const auto within = [](double err) { return err < 1e-2; };  // SPEC §11 (-1: not measured)
+  return (fade_identical && movie_ok && within(cpu_err) && within(mip_err) && within(colormap_err))
+             ? 0
+             : 1;
 }
 
 }  // namespace
