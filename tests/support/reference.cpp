@@ -9,91 +9,17 @@
 #include <numbers>
 #include <optional>
 
+#include "support/reference_field.hpp"
+
 namespace volren::test {
 namespace {
 
-struct D3 {
-  double x = 0.0;
-  double y = 0.0;
-  double z = 0.0;
-};
-
-D3 operator+(D3 a, D3 b) { return {a.x + b.x, a.y + b.y, a.z + b.z}; }
-D3 operator-(D3 a, D3 b) { return {a.x - b.x, a.y - b.y, a.z - b.z}; }
-D3 operator*(double s, D3 a) { return {s * a.x, s * a.y, s * a.z}; }
-double dot(D3 a, D3 b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
-double norm(D3 a) { return std::sqrt(dot(a, a)); }
-D3 to_d3(Vec3 v) { return {v.x, v.y, v.z}; }
-double component(D3 a, int axis) { return axis == 0 ? a.x : (axis == 1 ? a.y : a.z); }
-
-// A volume's samples converted once to doubles, in their stored units (SPEC §1).
-class Field {
- public:
-  explicit Field(const Volume& volume) {
-    const Dims d = volume.dims();
-    nx_ = static_cast<std::ptrdiff_t>(d.x);
-    ny_ = static_cast<std::ptrdiff_t>(d.y);
-    nz_ = static_cast<std::ptrdiff_t>(d.z);
-    values_.reserve(d.x * d.y * d.z);
-    if (const std::optional<Window> w = volume.effective_window()) {
-      windowed_ = true;
-      lo_ = w->lo;
-      hi_ = w->hi;
-    }
-    switch (volume.type()) {
-      case SampleType::float32:
-        for (float v : volume.view<float>()) values_.push_back(v);
-        break;
-      case SampleType::uint16:
-        for (std::uint16_t v : volume.view<std::uint16_t>()) values_.push_back(v);
-        break;
-      case SampleType::uint8:
-        for (std::uint8_t v : volume.view<std::uint8_t>()) values_.push_back(v);
-        break;
-    }
-  }
-
-  double voxel(std::ptrdiff_t i, std::ptrdiff_t j, std::ptrdiff_t k) const {
-    return values_[static_cast<std::size_t>(i + nx_ * (j + ny_ * k))];
-  }
-
-  // SPEC §2: g = q*n - 0.5, i0 = floor(g), w = g - i0, neighbours clamped to [0, n-1].
-  double sample(D3 q) const {
-    std::ptrdiff_t lo[3];
-    std::ptrdiff_t hi[3];
-    double w[3];
-    const std::ptrdiff_t n[3] = {nx_, ny_, nz_};
-    for (int axis = 0; axis < 3; ++axis) {
-      const double g = component(q, axis) * static_cast<double>(n[axis]) - 0.5;
-      const double i0 = std::floor(g);
-      w[axis] = g - i0;
-      const double last = static_cast<double>(n[axis] - 1);
-      lo[axis] = static_cast<std::ptrdiff_t>(std::clamp(i0, 0.0, last));
-      hi[axis] = static_cast<std::ptrdiff_t>(std::clamp(i0 + 1.0, 0.0, last));
-    }
-    double sum = 0.0;
-    for (int corner = 0; corner < 8; ++corner) {
-      const bool ux = (corner & 1) != 0;
-      const bool uy = (corner & 2) != 0;
-      const bool uz = (corner & 4) != 0;
-      const double weight =
-          (ux ? w[0] : 1.0 - w[0]) * (uy ? w[1] : 1.0 - w[1]) * (uz ? w[2] : 1.0 - w[2]);
-      sum += weight * voxel(ux ? hi[0] : lo[0], uy ? hi[1] : lo[1], uz ? hi[2] : lo[2]);
-    }
-    // SPEC §1: a window [lo, hi] turns the sample v into clamp((v - lo)/(hi - lo), 0, 1).
-    if (windowed_) return std::clamp((sum - lo_) / (hi_ - lo_), 0.0, 1.0);
-    return sum;
-  }
-
- private:
-  bool windowed_ = false;
-  double lo_ = 0.0;
-  double hi_ = 1.0;
-  std::ptrdiff_t nx_ = 1;
-  std::ptrdiff_t ny_ = 1;
-  std::ptrdiff_t nz_ = 1;
-  std::vector<double> values_;
-};
+using ref::component;
+using ref::D3;
+using ref::dot;
+using ref::Field;
+using ref::norm;
+using ref::to_d3;
 
 struct LightRef {
   D3 position;

@@ -11,69 +11,21 @@
 #include <optional>
 
 #include "support/reference.hpp"
+#include "support/reference_field.hpp"
 
 namespace volren::test {
 namespace {
 
-struct V {
-  double x = 0.0, y = 0.0, z = 0.0;
-};
-V operator+(V a, V b) { return {a.x + b.x, a.y + b.y, a.z + b.z}; }
-V operator-(V a, V b) { return {a.x - b.x, a.y - b.y, a.z - b.z}; }
-V operator*(double s, V a) { return {s * a.x, s * a.y, s * a.z}; }
-double dot(V a, V b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
-double len(V a) { return std::sqrt(dot(a, a)); }
-V of(Vec3 v) { return {v.x, v.y, v.z}; }
-double at(V a, int axis) { return axis == 0 ? a.x : (axis == 1 ? a.y : a.z); }
+using V = ref::D3;
+using ref::dot;
+double len(V a) { return ref::norm(a); }
+V of(Vec3 v) { return ref::to_d3(v); }
+double at(V a, int axis) { return a[axis]; }
 
-// A volume as doubles in stored units with its window, sampled cell-centred trilinear with
-// clamp-to-edge (SPEC §1, §2).
-class Grid {
- public:
-  explicit Grid(const Volume& v) : n_{v.dims().x, v.dims().y, v.dims().z} {
-    switch (v.type()) {
-      case SampleType::float32:
-        for (float x : v.view<float>()) data_.push_back(x);
-        break;
-      case SampleType::uint16:
-        for (std::uint16_t x : v.view<std::uint16_t>()) data_.push_back(x);
-        break;
-      case SampleType::uint8:
-        for (std::uint8_t x : v.view<std::uint8_t>()) data_.push_back(x);
-        break;
-    }
-    if (const auto w = v.effective_window()) window_ = {w->lo, w->hi};
-  }
-
-  double operator()(V q) const {
-    std::size_t i0[3], i1[3];
-    double w[3];
-    for (int a = 0; a < 3; ++a) {
-      const double g = at(q, a) * static_cast<double>(n_[a]) - 0.5;
-      const double f = std::floor(g);
-      w[a] = g - f;
-      const double last = static_cast<double>(n_[a]) - 1.0;
-      i0[a] = static_cast<std::size_t>(std::clamp(f, 0.0, last));
-      i1[a] = static_cast<std::size_t>(std::clamp(f + 1.0, 0.0, last));
-    }
-    double sum = 0.0;
-    for (int c = 0; c < 8; ++c) {
-      const std::size_t x = c & 1 ? i1[0] : i0[0];
-      const std::size_t y = c & 2 ? i1[1] : i0[1];
-      const std::size_t z = c & 4 ? i1[2] : i0[2];
-      const double weight =
-          (c & 1 ? w[0] : 1 - w[0]) * (c & 2 ? w[1] : 1 - w[1]) * (c & 4 ? w[2] : 1 - w[2]);
-      sum += weight * data_[x + n_[0] * (y + n_[1] * z)];
-    }
-    if (window_)
-      return std::clamp((sum - window_->first) / (window_->second - window_->first), 0.0, 1.0);
-    return sum;
-  }
-
- private:
-  std::size_t n_[3];
-  std::vector<double> data_;
-  std::optional<std::pair<double, double>> window_;
+// A volume sampled as a function of q (SPEC §1, §2).
+struct Grid : ref::Field {
+  using ref::Field::Field;
+  double operator()(V q) const { return sample(q); }
 };
 
 double angle(V a, V b) {

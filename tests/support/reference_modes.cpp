@@ -8,77 +8,18 @@
 #include <optional>
 
 #include "support/reference.hpp"
+#include "support/reference_field.hpp"
 
 namespace volren::test {
 namespace {
 
 constexpr double kPiD = 3.14159265358979323846;
 
-struct P3 {
-  double x = 0, y = 0, z = 0;
-  double operator[](int i) const { return i == 0 ? x : (i == 1 ? y : z); }
-};
-P3 operator+(P3 a, P3 b) { return {a.x + b.x, a.y + b.y, a.z + b.z}; }
-P3 operator-(P3 a, P3 b) { return {a.x - b.x, a.y - b.y, a.z - b.z}; }
-P3 operator*(double s, P3 a) { return {s * a.x, s * a.y, s * a.z}; }
-double dot3(P3 a, P3 b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
-double len3(P3 a) { return std::sqrt(dot3(a, a)); }
-P3 p3(Vec3 v) { return {v.x, v.y, v.z}; }
-
-// A volume's voxels as doubles and SPEC §1-2 sampling: cell-centred trilinear, clamp to edge,
-// then the window.
-class Grid {
- public:
-  explicit Grid(const Volume& v) {
-    const Dims d = v.dims();
-    n_[0] = static_cast<long>(d.x);
-    n_[1] = static_cast<long>(d.y);
-    n_[2] = static_cast<long>(d.z);
-    switch (v.type()) {
-      case SampleType::float32:
-        for (float x : v.view<float>()) data_.push_back(x);
-        break;
-      case SampleType::uint16:
-        for (std::uint16_t x : v.view<std::uint16_t>()) data_.push_back(x);
-        break;
-      case SampleType::uint8:
-        for (std::uint8_t x : v.view<std::uint8_t>()) data_.push_back(x);
-        break;
-    }
-    if (const auto w = v.effective_window()) window_ = *w;
-  }
-  long n(int axis) const { return n_[axis]; }
-  double at(P3 q) const {
-    long i0[3], i1[3];
-    double w[3];
-    for (int a = 0; a < 3; ++a) {
-      const double g = q[a] * static_cast<double>(n_[a]) - 0.5;
-      const double f = std::floor(g);
-      w[a] = g - f;
-      const double last = static_cast<double>(n_[a] - 1);
-      i0[a] = static_cast<long>(std::clamp(f, 0.0, last));
-      i1[a] = static_cast<long>(std::clamp(f + 1.0, 0.0, last));
-    }
-    double s = 0.0;
-    for (int dz = 0; dz < 2; ++dz) {
-      for (int dy = 0; dy < 2; ++dy) {
-        for (int dx = 0; dx < 2; ++dx) {
-          const double wt =
-              (dx ? w[0] : 1 - w[0]) * (dy ? w[1] : 1 - w[1]) * (dz ? w[2] : 1 - w[2]);
-          const long i = dx ? i1[0] : i0[0], j = dy ? i1[1] : i0[1], k = dz ? i1[2] : i0[2];
-          s += wt * data_[static_cast<std::size_t>(i + n_[0] * (j + n_[1] * k))];
-        }
-      }
-    }
-    if (window_) return std::clamp((s - window_->lo) / (window_->hi - window_->lo), 0.0, 1.0);
-    return s;
-  }
-
- private:
-  long n_[3] = {1, 1, 1};
-  std::vector<double> data_;
-  std::optional<Window> window_;
-};
+using P3 = ref::D3;
+using Grid = ref::Field;
+using ref::to_d3;
+double dot3(P3 a, P3 b) { return ref::dot(a, b); }
+double len3(P3 a) { return ref::norm(a); }
 
 struct ModePass {
   const Pass* pass;
@@ -102,7 +43,7 @@ struct ModePass {
     const double sx = p.element_size.x * double(n.x);
     b = {1.0, p.element_size.y * double(n.y) / sx, p.element_size.z * double(n.z) / sx};
     h = {1.0 / double(n.x), 1.0 / double(n.y), 1.0 / double(n.z)};
-    color = p3(p.color);
+    color = to_d3(p.color);
     step = p.step ? double(*p.step) : reference_default_step(n);
   }
   P3 box(P3 p) const {
@@ -114,7 +55,7 @@ struct ModePass {
     std::vector<bool> stack;
     for (int code : m.program()) {
       if (code >= 0) {
-        stack.push_back(leaves[code].at(q) > m.leaves()[code].threshold);
+        stack.push_back(leaves[code].sample(q) > m.leaves()[code].threshold);
         continue;
       }
       const bool y = stack.back();
@@ -129,7 +70,7 @@ struct ModePass {
   }
   // u = f_e * E(q), times the mask's emission factor inside it; f_r likewise.
   double value(P3 q, double* f_r = nullptr) const {
-    double u = double(pass->factors.emission) * emission.at(q);
+    double u = double(pass->factors.emission) * emission.sample(q);
     double r = pass->factors.reflection;
     if (inside_mask(q)) {
       u *= pass->masks.front().factors.emission;
@@ -147,14 +88,14 @@ struct ModePass {
   P3 reflected(P3 p, P3 q, P3 eye) const {
     P3 g;
     if (gradient[0]) {
-      g = {gradient[0]->at(q), gradient[1]->at(q), gradient[2]->at(q)};
+      g = {gradient[0]->sample(q), gradient[1]->sample(q), gradient[2]->sample(q)};
     } else {
       const bool original = pass->gradient_mode == GradientMode::on_the_fly_original;
       double gv[3];
       for (int a = 0; a < 3; ++a) {
         P3 off{};
         (a == 0 ? off.x : a == 1 ? off.y : off.z) = h[a];
-        const double diff = emission.at(box(p + off)) - emission.at(box(p - off));
+        const double diff = emission.sample(box(p + off)) - emission.sample(box(p - off));
         gv[a] = diff / (original ? 2.0 : 2.0 * h[a]);
       }
       g = {gv[0], gv[1], gv[2]};
@@ -166,15 +107,15 @@ struct ModePass {
     const P3 li = eye - p;
     const P3 li_perp = li - dot3(li, nrm) * nrm;
     for (const Light& light : pass->lights) {
-      const P3 lo = p3(light.position) - p;
+      const P3 lo = to_d3(light.position) - p;
       const P3 lo_perp = lo - dot3(lo, nrm) * nrm;
       const double a = angle(nrm, li) / kPiD, bt = angle(nrm, lo) / kPiD;
       double c = 0.0;
       if (len3(li_perp) > 1e-6 * len3(li) && len3(lo_perp) > 1e-6 * len3(lo)) {
         c = angle(li_perp, lo_perp) / kPiD;
       }
-      const double I = table->at({a, bt, c});
-      sum = sum + I * p3(light.color);
+      const double I = table->sample({a, bt, c});
+      sum = sum + I * to_d3(light.color);
     }
     return sum;
   }
@@ -255,7 +196,7 @@ Pixel integrate(const ModePass& P, P3 o, P3 w) {
       const P3 c = level * P.color;
       P3 s = c;
       if (P.table && !pass.lights.empty()) {
-        const double r = f_r * P.reflection.at(q);
+        const double r = f_r * P.reflection.sample(q);
         const P3 I = P.reflected(p, q, o);
         s = {r * I.x * c.x, r * I.y * c.y, r * I.z * c.z};
       }

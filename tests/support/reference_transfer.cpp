@@ -10,69 +10,16 @@
 #include <stdexcept>
 
 #include "support/reference.hpp"
+#include "support/reference_field.hpp"
 
 namespace volren::test {
 namespace {
 
-struct D3 {
-  double x = 0, y = 0, z = 0;
-};
-D3 operator+(D3 a, D3 b) { return {a.x + b.x, a.y + b.y, a.z + b.z}; }
-D3 operator-(D3 a, D3 b) { return {a.x - b.x, a.y - b.y, a.z - b.z}; }
-D3 operator*(double s, D3 a) { return {s * a.x, s * a.y, s * a.z}; }
-double dot(D3 a, D3 b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
-double norm(D3 a) { return std::sqrt(dot(a, a)); }
-D3 d3(Vec3 v) { return {v.x, v.y, v.z}; }
-
-// A volume's voxels as doubles (stored units) with its window, sampled per SPEC §1-2.
-class Grid {
- public:
-  explicit Grid(const Volume& v) {
-    const Dims d = v.dims();
-    n_[0] = static_cast<long>(d.x);
-    n_[1] = static_cast<long>(d.y);
-    n_[2] = static_cast<long>(d.z);
-    switch (v.type()) {
-      case SampleType::float32:
-        for (const float x : v.view<float>()) values_.push_back(x);
-        break;
-      case SampleType::uint16:
-        for (const std::uint16_t x : v.view<std::uint16_t>()) values_.push_back(x);
-        break;
-      case SampleType::uint8:
-        for (const std::uint8_t x : v.view<std::uint8_t>()) values_.push_back(x);
-        break;
-    }
-    if (const auto w = v.effective_window()) window_ = *w;
-  }
-  double sample(D3 q) const {
-    const double qs[3] = {q.x, q.y, q.z};
-    long lo[3], hi[3];
-    double w[3];
-    for (int a = 0; a < 3; ++a) {
-      const double g = qs[a] * static_cast<double>(n_[a]) - 0.5;
-      const double f = std::floor(g);
-      w[a] = g - f;
-      lo[a] = std::clamp(static_cast<long>(f), 0L, n_[a] - 1);
-      hi[a] = std::clamp(static_cast<long>(f) + 1, 0L, n_[a] - 1);
-    }
-    double sum = 0.0;
-    for (int c = 0; c < 8; ++c) {
-      const long i = (c & 1) ? hi[0] : lo[0], j = (c & 2) ? hi[1] : lo[1],
-                 k = (c & 4) ? hi[2] : lo[2];
-      const double wt =
-          ((c & 1) ? w[0] : 1 - w[0]) * ((c & 2) ? w[1] : 1 - w[1]) * ((c & 4) ? w[2] : 1 - w[2]);
-      sum += wt * values_[static_cast<std::size_t>(i + n_[0] * (j + n_[1] * k))];
-    }
-    if (window_) return std::clamp((sum - window_->lo) / (window_->hi - window_->lo), 0.0, 1.0);
-    return sum;
-  }
-
- private:
-  long n_[3] = {1, 1, 1};
-  std::vector<double> values_;
-  std::optional<Window> window_;
-};
+using ref::D3;
+using ref::dot;
+using ref::norm;
+using Grid = ref::Field;
+D3 d3(Vec3 v) { return ref::to_d3(v); }
 
 double angle(D3 a, D3 b) {
   const double d = norm(a) * norm(b);
