@@ -33,6 +33,7 @@ struct Options {
   int threads = 0;
   volren::Dims paper_dims{800, 500, 500};
   bool quick = false;
+  volren::Interpolation interpolation = volren::Interpolation::trilinear;
 };
 
 struct SceneSpec {
@@ -60,7 +61,8 @@ struct Row {
                "  --frames N     timed frames per scene (default 5), after one warm-up frame\n"
                "  --threads N    CPU threads (default 0 = all hardware threads)\n"
                "  --size X Y Z   phantom dims of the paper scene (default 800 500 500)\n"
-               "  --quick        small volumes and images, 2 frames (a smoke test)\n",
+               "  --quick        small volumes and images, 2 frames (a smoke test)\n"
+               "  --interpolation NAME  trilinear (default) | cubic_bspline | catmull_rom\n",
                why);
   std::exit(2);
 }
@@ -97,6 +99,13 @@ Options parse_options(int argc, char** argv) {
       o.paper_dims.x = static_cast<std::size_t>(parse_int(argv[++i], 1, 1 << 14, "--size X"));
       o.paper_dims.y = static_cast<std::size_t>(parse_int(argv[++i], 1, 1 << 14, "--size Y"));
       o.paper_dims.z = static_cast<std::size_t>(parse_int(argv[++i], 1, 1 << 14, "--size Z"));
+    } else if (a == "--interpolation") {
+      if (i + 1 >= argc) usage("--interpolation needs a name");
+      try {
+        o.interpolation = volren::parse_interpolation(argv[++i], "--interpolation");
+      } catch (const volren::Error& e) {
+        usage(e.what());
+      }
     } else if (a == "--quick") {
       o.quick = true;
     } else if (a == "--help" || a == "-h") {
@@ -174,6 +183,7 @@ Row run_scene(const SceneSpec& spec, const Options& o, volren::Renderer& rendere
   pass.lights = {{{0.0f, 15.0f, -15.0f}, {1.0f, 1.0f, 1.0f}}};
   pass.opacity_threshold = 0.95f;
   pass.element_size = phantom.element_size_um;
+  pass.interpolation = o.interpolation;
   const volren::Camera camera = paper_camera();
 
   volren::Image img(spec.width, spec.height);
@@ -196,6 +206,9 @@ Row run_scene(const SceneSpec& spec, const Options& o, volren::Renderer& rendere
   }
   Row row;
   row.scene = spec.name + " " + dims_text(spec.dims);
+  if (o.interpolation != volren::Interpolation::trilinear) {
+    row.scene += std::string(" ") + volren::to_string(o.interpolation);
+  }
   row.image = std::to_string(spec.width) + "x" + std::to_string(spec.height);
   row.frames = o.frames;
   row.median_ms = median(ms);

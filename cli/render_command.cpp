@@ -18,6 +18,7 @@
 #include "terminal.hpp"
 #include "volren/clipping.hpp"
 #include "volren/error.hpp"
+#include "volren/interpolation.hpp"
 #include "volren/frames.hpp"
 #include "volren/movie.hpp"
 #include "volren/renderer.hpp"
@@ -55,6 +56,7 @@ struct RenderCommand::Args {
   std::string clip_units = "box";
   std::string mode;  ///< --mode: every pass's rendering mode
   std::optional<float> iso_level;
+  std::string interpolation;  ///< --interpolation: every pass's interpolation
 };
 
 namespace {
@@ -145,6 +147,15 @@ void apply_mode_flags(const Args& args, volren::Scene& scene) {
     if (mode) pass.mode = *mode;
     if (args.iso_level) pass.iso_level = *args.iso_level;
   }
+}
+
+/// --interpolation replaces every pass's interpolation (docs/interpolation.md).
+template <class Args>
+void apply_interpolation_flag(const Args& args, volren::Scene& scene) {
+  if (args.interpolation.empty()) return;
+  const volren::Interpolation interpolation =
+      volren::parse_interpolation(args.interpolation, "--interpolation");
+  for (volren::Pass& pass : scene.passes) pass.interpolation = interpolation;
 }
 
 /// --view, --azimuth/--elevation, --eye/--up and --distance replace the scene's camera
@@ -352,6 +363,9 @@ RenderCommand::RenderCommand(CLI::App& app) : args_(std::make_unique<Args>()) {
                        "attenuated_mip | isosurface (overrides the scene; docs/modes.md)");
   command_->add_option("--iso-level", a.iso_level,
                        "Isosurface level of every pass's value f_e * E (overrides the scene)");
+  command_->add_option("--interpolation", a.interpolation,
+                       "Interpolation of every pass: trilinear | cubic_bspline | catmull_rom "
+                       "(overrides the scene; docs/interpolation.md)");
   command_->add_flag("-v,--verbose", a.verbose,
                      "Print backend, device, image size and render time to stderr");
   command_->add_flag("-q,--quiet", a.quiet,
@@ -415,6 +429,7 @@ int RenderCommand::run() const {
   apply_camera_flags(args, scene);
   apply_clip_flags(args, scene);
   apply_mode_flags(args, scene);
+  apply_interpolation_flag(args, scene);
   for (const std::string& c : args.colormaps) {
     volren::apply_colormap_choice(scene.passes, c, "--colormap");
   }

@@ -14,6 +14,7 @@ add_library(volren STATIC
   model/echo.cpp
   model/error.cpp
   model/illumination.cpp
+  model/interpolation.cpp
   model/image_ops.cpp
   model/limits.cpp
   model/mask.cpp
@@ -23,6 +24,7 @@ add_library(volren STATIC
   model/transfer.cpp
   model/volume.cpp
   model/volume_ops.cpp
+  render/cubic_cache.cpp
   render/occupancy_grid.cpp
   render/prepare.cpp
   render/renderer.cpp

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "volren/clipping.hpp"
+#include "volren/interpolation.hpp"
 #include "volren/light.hpp"
 #include "volren/math.hpp"
 #include "volren/render_mode.hpp"
@@ -136,6 +137,11 @@ struct Pass {
   std::optional<OpacityCurve> opacity;
   /// The absorption is multiplied by this curve of |grad v| (world units, SPEC §5).
   std::optional<OpacityCurve> gradient_opacity;
+
+  // Interpolation (docs/interpolation.md).
+  /// The filter E and A are sampled with, for the pass's values and its on-the-fly gradient
+  /// (the other roles stay trilinear); trilinear = SPEC §2.
+  Interpolation interpolation = Interpolation::trilinear;
 
   bool has_precomputed_gradient() const {
     return gradient_x.has_value() && gradient_y.has_value() && gradient_z.has_value();

@@ -90,6 +90,13 @@ struct MemoryReport {
   std::size_t transfer_table_count = 0;
   std::size_t transfer_table_bytes = 0;
   std::uint64_t transfer_table_uploads = 0;  ///< since the renderer was created
+
+  // Cubic B-spline coefficient volumes (docs/interpolation.md): one per volume a
+  // Interpolation::cubic_bspline pass samples, in host memory on every backend (where they count
+  // against the host-memory limit); the CUDA backend also holds them as textures, listed in
+  // `volumes` with the role "bspline_coefficients".
+  std::size_t bspline_coefficient_count = 0;
+  std::size_t bspline_coefficient_bytes = 0;  ///< host bytes
 };
 
 namespace detail {

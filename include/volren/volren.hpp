@@ -21,6 +21,7 @@
 #include "volren/movie.hpp"
 #include "volren/pass.hpp"
 #include "volren/phantom.hpp"
+#include "volren/interpolation.hpp"
 #include "volren/render_mode.hpp"
 #include "volren/renderer.hpp"
 #include "volren/scene.hpp"

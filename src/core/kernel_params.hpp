@@ -105,6 +105,8 @@ struct PassParams {
   float value_hi;
   // Transfer functions (colormap, opacity curves).
   TransferParams transfer;
+  // Interpolation (core/interpolation.hpp, docs/interpolation.md).
+  int interpolation;  ///< kInterpTrilinear, kInterpBspline or kInterpCatmullRom
 };
 
 /// PassParams::mode codes, in volren::RenderMode's order.

@@ -11,10 +11,12 @@
 #include "core/combine.hpp"
 #include "core/empty_space.hpp"
 #include "core/integrator.hpp"
+#include "core/interpolation.hpp"
 #include "core/render_mode.hpp"
 #include "core/sampler.hpp"
 #include "cpu/thread_pool.hpp"
 #include "render/backend.hpp"
+#include "render/cubic_cache.hpp"
 #include "render/occupancy_grid.hpp"
 
 namespace volren::detail {
@@ -105,6 +107,24 @@ core::SoftwareSamplerT<TE> make_sampler(const Pass& pass) {
   return s;
 }
 
+/// The sampler of a pass with a cubic interpolation (core/interpolation.hpp): E and A through
+/// their B-spline coefficients (from `cache`) or, for Catmull-Rom, their voxels.
+core::CubicSoftwareSampler make_cubic_sampler(const Pass& pass, BsplineCache& cache) {
+  core::CubicSoftwareSampler s;
+  static_cast<core::SoftwareSamplerT<float>&>(s) = make_sampler<float>(pass);
+  s.emission = {};  // (the cubic views below replace it)
+  const bool bspline = pass.interpolation == Interpolation::cubic_bspline;
+  s.kind = bspline ? core::kInterpBspline : core::kInterpCatmullRom;
+  auto cubic_view = [&](const Volume& v) {
+    core::VolumeView view = view_of(bspline ? cache.coefficients_for(v) : v);
+    view.window = sample_window_of(v);  // the volume's window, after the cubic sum
+    return view;
+  };
+  s.cubic_emission = cubic_view(*pass.emission);
+  s.cubic_absorption = s.absorption_is_emission ? s.cubic_emission : cubic_view(*pass.absorption);
+  return s;
+}
+
 /// A pass's sampler with its emission type chosen at run time (the combined march takes passes
 /// of any types together); the one for `type` is used.
 struct AnySampler {
@@ -112,11 +132,18 @@ struct AnySampler {
   core::SoftwareSamplerT<float> f32;
   core::SoftwareSamplerT<std::uint16_t> u16;
   core::SoftwareSamplerT<std::uint8_t> u8;
+  bool cubic = false;  ///< a cubic interpolation: `cubic_sampler` is used, whatever the type
+  core::CubicSoftwareSampler cubic_sampler;
 };
 
-AnySampler make_any_sampler(const Pass& pass) {
+AnySampler make_any_sampler(const Pass& pass, BsplineCache& cache) {
   AnySampler s;
   s.type = pass.emission->type();
+  if (pass.interpolation != Interpolation::trilinear) {
+    s.cubic = true;
+    s.cubic_sampler = make_cubic_sampler(pass, cache);
+    return s;
+  }
   switch (s.type) {
     case SampleType::uint16:
       s.u16 = make_sampler<std::uint16_t>(pass);
@@ -142,6 +169,7 @@ struct CpuPassSet {
   VOLREN_HD_INLINE const core::PassParams& params(int i) const { return params_of[i]; }
   VOLREN_HD_INLINE bool sample(int i, Vec3 p, Vec3 q, Vec3 eye, float& a, Vec3& s) const {
     const AnySampler& S = samplers[i];
+    if (S.cubic) return core::absorption_and_colour(params_of[i], S.cubic_sampler, p, q, eye, a, s);
     switch (S.type) {
       case SampleType::uint16:
         return core::absorption_and_colour(params_of[i], S.u16, p, q, eye, a, s);
@@ -219,6 +247,11 @@ class CpuBackend final : public BackendImpl {
           core::skip_with_runs(occupancy.view(), params.box_half, runs.emission,
                                runs.emission_constant, sample_window_of(skipped));
       if (!core::may_skip_empty_cells(*pp.pass)) iterator.skip_empty = false;
+      if (pp.pass->interpolation != Interpolation::trilinear) {
+        render_pass(scene, params, make_cubic_sampler(*pp.pass, bspline_), iterator, out);
+        done_before_ += static_cast<std::int64_t>(scene.width) * scene.height;
+        continue;
+      }
       switch (pp.pass->emission->type()) {
         case SampleType::float32:
           render_pass(scene, params, make_sampler<float>(*pp.pass), iterator, out);
@@ -233,6 +266,18 @@ class CpuBackend final : public BackendImpl {
       done_before_ += static_cast<std::int64_t>(scene.width) * scene.height;
     }
     occupancy_ = std::move(used);  // keep the grids this frame used, drop the rest
+    bspline_.drop_unused();
+  }
+
+  MemoryReport memory_report() const override {
+    MemoryReport r;
+    r.bspline_coefficient_count = bspline_.count();
+    r.bspline_coefficient_bytes = bspline_.bytes();
+    return r;
+  }
+  void release() override {
+    occupancy_.clear();
+    bspline_.clear();
   }
 
  private:
@@ -263,8 +308,9 @@ class CpuBackend final : public BackendImpl {
       params.push_back(pp.params);
       params.back().lights = pp.lights.data();
       params.back().clips = pp.clips.data();
-      samplers.push_back(make_any_sampler(*pp.pass));
+      samplers.push_back(make_any_sampler(*pp.pass, bspline_));
     }
+    bspline_.drop_unused();
     const CpuPassSet set{params.data(), samplers.data(), static_cast<int>(params.size())};
     const core::CombinedParams combined = scene.combined;
     const core::CameraParams cam = scene.camera;
@@ -328,6 +374,7 @@ class CpuBackend final : public BackendImpl {
   bool use_v3_ = cpu_has_x86_64_v3() && std::getenv("VOLREN_CPU_BASELINE") == nullptr;
 #endif
   std::map<std::uint64_t, core::OccupancyData> occupancy_;
+  BsplineCache bspline_;  ///< coefficients of the cubic_bspline passes' E and A
   /// VOLREN_CPU_UNIFORM_RUNS=0 composites uniform cells sample by sample (for measuring).
   bool uniform_runs_ = [] {
     const char* env = std::getenv("VOLREN_CPU_UNIFORM_RUNS");

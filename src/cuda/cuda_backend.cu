@@ -26,6 +26,7 @@
 #include "cuda/cuda_backend.hpp"
 #include "cuda/cuda_check.hpp"
 #include "cuda/device_cache.cuh"
+#include "render/cubic_cache.hpp"
 #include "cuda/occupancy.cuh"
 #include "cuda/texture_sampler.cuh"
 #include "cuda/transfer_tables.cuh"
@@ -379,7 +380,7 @@ class CudaBackend final : public detail::BackendImpl {
     for (const detail::PreparedPass& p : scene.passes) clip_count += p.clips.size();
 
     VOLREN_CUDA_CHECK(cudaEventRecord(events_[0], stream_));
-    const std::vector<VolumeUse> uses = collect_uses(scene);
+    const std::vector<VolumeUse> uses = with_bspline_uses(scene, collect_uses(scene));
     // The combined march visits every sample (docs/combine.md): no occupancy grids, no segments.
     const bool combined = scene.combine == PassCombine::composite;
     const std::size_t pass_count = combined ? scene.passes.size() : 0;
@@ -555,6 +556,8 @@ class CudaBackend final : public detail::BackendImpl {
     r.transfer_table_count = transfer_tables_.count();
     r.transfer_table_bytes = transfer_tables_.bytes();
     r.transfer_table_uploads = transfer_tables_.upload_count();
+    r.bspline_coefficient_count = bspline_.count();
+    r.bspline_coefficient_bytes = bspline_.bytes();
     r.buffer_bytes += buffers;
     r.resident_bytes += buffers;
     VOLREN_CUDA_CHECK(cudaMemGetInfo(&r.device_free_bytes, &r.device_total_bytes));
@@ -608,6 +611,7 @@ class CudaBackend final : public detail::BackendImpl {
     if (stream_) VOLREN_CUDA_CHECK_NOTHROW(cudaStreamSynchronize(stream_));
     if (cache_) cache_->release();
     transfer_tables_.release();
+    bspline_.clear();
     occupancy_.clear();
     output_.release();
     segment_out_.release();
@@ -683,6 +687,41 @@ class CudaBackend final : public detail::BackendImpl {
     return uses;
   }
 
+  /// `uses` and the B-spline coefficients of the cubic_bspline passes' E and A (computed on the
+  /// host once per volume version, render/cubic_cache.hpp), which are uploaded like volumes.
+  std::vector<VolumeUse> with_bspline_uses(const detail::PreparedScene& scene,
+                                           std::vector<VolumeUse> uses) {
+    std::map<std::uint64_t, bool> added;
+    for (std::size_t i = 0; i < scene.passes.size(); ++i) {
+      const Pass& p = *scene.passes[i].pass;
+      if (p.interpolation != Interpolation::cubic_bspline) continue;
+      for (const Volume* v : {&*p.emission, &*p.absorption}) {
+        if (v->is_constant()) continue;
+        const Volume& c = bspline_.coefficients_for(*v);
+        if (added[c.id()]) continue;
+        added[c.id()] = true;
+        uses.push_back({&c, {"bspline_coefficients"},
+                        "passes[" + std::to_string(i) + "].interpolation"});
+      }
+    }
+    bspline_.drop_unused();
+    return uses;
+  }
+
+  /// A role sampled with the pass's cubic filter: the coefficients' texture (B-spline) or the
+  /// volume's own (Catmull-Rom), the volume's window applied after the sum.
+  CubicRole cubic_role(const Volume& v, bool bspline) {
+    CubicRole r;
+    r.role = bspline && !v.is_constant() ? role(bspline_.coefficients_for(v, false)) : role(v);
+    r.role.window = detail::sample_window_of(v);
+    if (v.is_constant()) r.role.value = core::apply_window(r.role.window, v.at(0, 0, 0));
+    const Dims d = v.dims();
+    r.nx = static_cast<int>(d.x);
+    r.ny = static_cast<int>(d.y);
+    r.nz = static_cast<int>(d.z);
+    return r;
+  }
+
   TextureRole role(const Volume& v) const {
     TextureRole r;
     r.window = detail::sample_window_of(v);
@@ -697,9 +736,15 @@ class CudaBackend final : public detail::BackendImpl {
     return r;
   }
 
-  TextureSampler make_sampler(const detail::PreparedPass& pp) const {
+  TextureSampler make_sampler(const detail::PreparedPass& pp) {
     const Pass& p = *pp.pass;
     TextureSampler s;
+    if (p.interpolation != Interpolation::trilinear) {
+      const bool bspline = p.interpolation == Interpolation::cubic_bspline;
+      s.interpolation = pp.params.interpolation;
+      s.cubic_emission = cubic_role(*p.emission, bspline);
+      s.cubic_absorption = cubic_role(*p.absorption, bspline);
+    }
     s.emission = role(*p.emission);
     s.absorption = role(*p.absorption);
     s.absorption_is_emission = p.emission->id() == p.absorption->id();
@@ -737,6 +782,7 @@ class CudaBackend final : public detail::BackendImpl {
   }
 
   TransferTables transfer_tables_;                      ///< by content (transfer_tables.cuh)
+  detail::BsplineCache bspline_;  ///< host coefficients of the cubic_bspline passes' E and A
   std::map<std::uint64_t, DeviceOccupancy> occupancy_;  ///< by id of core::skip_volume
   bool skip_empty_space_ = true;
   bool uniform_runs_ = false;  ///< closed-form runs through uniform cells (VOLREN_CUDA_UNIFORM_RUNS)

@@ -25,6 +25,7 @@
 #include "volren/error.hpp"
 #include "volren/formats.hpp"
 #include "volren/illumination.hpp"
+#include "volren/interpolation.hpp"
 #include "volren/io.hpp"
 #include "volren/phantom.hpp"
 
@@ -371,7 +372,7 @@ Pass parse_pass(const json& j, const std::string& path,
              {"emission", "absorption", "reflection", "illumination", "factors", "color",
               "opacity_threshold", "element_size", "gradient", "step", "lights", "mask",
               "allow_nonfinite", "clip", "mode", "iso_level", "attenuation", "colormap", "opacity",
-              "gradient_opacity"});
+              "gradient_opacity", "interpolation"});
   Pass pass;
   pass.emission = volume_ref(require(j, path, "emission"), member(path, "emission"), volumes);
   pass.absorption = volume_ref(require(j, path, "absorption"), member(path, "absorption"), volumes);
@@ -438,6 +439,12 @@ Pass parse_pass(const json& j, const std::string& path,
   }
   parse_pass_mode(j, path, pass);
   scene_detail::parse_pass_transfer(j, path, pass);
+  // Interpolation (docs/interpolation.md).
+  if (const json* v = find(j, "interpolation")) {
+    const std::string at = member(path, "interpolation");
+    if (!v->is_string()) fail(at, "expected an interpolation name (a string), " + got(*v));
+    pass.interpolation = parse_interpolation(v->get<std::string>(), at);
+  }
   check_finite_voxels(pass, j, path, volumes);
   return pass;
 }

@@ -23,6 +23,7 @@
 #include "io/scene_transfer.hpp"
 #include "io/volume_sources.hpp"
 #include "volren/error.hpp"
+#include "volren/interpolation.hpp"
 #include "volren/io.hpp"
 #include "volren/scene.hpp"
 
@@ -579,6 +580,9 @@ class Writer {
       o.add("attenuation", num(p.attenuation, member(path, "attenuation")));
     }
     scene_detail::write_pass_transfer(p, path, o);
+    if (p.interpolation != Interpolation::trilinear) {
+      o.add("interpolation", Value::scalar(std::string("\"") + to_string(p.interpolation) + "\""));
+    }
     return o;
   }
 

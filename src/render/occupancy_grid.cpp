@@ -133,6 +133,7 @@ OccupancyData build_occupancy(const Volume& volume, const ParallelFor& parallel_
 UniformRuns uniform_runs_for(const Pass& pass, const PassParams& params, int cell_voxels) {
   UniformRuns runs;
   if (params.mask.program_length > 0 || !(params.f_a > 0.0f)) return runs;
+  if (pass.interpolation != Interpolation::trilinear) return runs;  // (see may_skip_empty_cells)
   if (!transfer_keeps_uniform_runs(params.transfer)) return runs;
   const Volume& e = *pass.emission;
   const Volume& a = *pass.absorption;
@@ -166,6 +167,9 @@ const Volume& skip_volume(const Pass& pass) {
 }
 
 bool may_skip_empty_cells(const Pass& pass) {
+  // A cubic sample reaches two voxels beyond its cell, and the B-spline's prefilter spreads every
+  // voxel over the whole line: a cell of zeros need not sample to zero.
+  if (pass.interpolation != Interpolation::trilinear) return false;
   if (pass.mode == RenderMode::composite) {
     // With an opacity curve the absorption comes from E's values, not from A (docs/transfer.md).
     return !pass.opacity.has_value();

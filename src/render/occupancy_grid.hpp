@@ -52,7 +52,8 @@ const Volume& skip_volume(const Pass& pass);
 
 /// Whether skipping the empty cells of skip_volume(pass) is exact for the pass's mode: always,
 /// except for a composite with an opacity curve (its absorption does not come from A) and an
-/// isosurface whose level is <= 0 (a value 0 would be a crossing there).
+/// isosurface whose level is <= 0 (a value 0 would be a crossing there); never for a pass with a
+/// cubic interpolation (its samples reach beyond the cell).
 bool may_skip_empty_cells(const Pass& pass);
 
 }  // namespace volren::core

@@ -161,11 +161,17 @@ void check_mode(const Pass& pass, const std::string& at) {
 
 // The range every sample's value u = f * E(q) lies in, f the pass's emission factor or that
 // times the mask's: trilinear samples lie within the voxels' range, which a window maps into
-// [0, 1] and an integer type bounds; float volumes without a window are unbounded.
+// [0, 1] and an integer type bounds; float volumes without a window, and cubic samples without
+// one, are unbounded.
 void value_bounds(const Pass& pass, float& lo, float& hi) {
   const Volume& e = *pass.emission;
   double v_lo = 0.0, v_hi = 1.0;
-  if (!e.effective_window()) {
+  // A cubic filter overshoots the voxels' range; only a window bounds it.
+  const bool cubic = pass.interpolation != Interpolation::trilinear;
+  if (!e.effective_window() && cubic) {
+    v_lo = -HUGE_VAL;
+    v_hi = HUGE_VAL;
+  } else if (!e.effective_window()) {
     switch (e.type()) {
       case SampleType::uint8:
         v_hi = 255.0;
@@ -304,6 +310,11 @@ PreparedScene prepare_scene(std::span<const Pass> passes, const Camera& camera, 
             at + ".factors.absorption: is negative (" + str(pass.factors.absorption) + ")"});
     }
     check_mode(pass, at);
+    if (static_cast<int>(pass.interpolation) > static_cast<int>(Interpolation::catmull_rom)) {
+      fail(at + ".interpolation",
+           "is not an interpolation (code " + std::to_string(static_cast<int>(pass.interpolation)) +
+               ")");
+    }
     // Only the composite and the isosurface draw reflected light.
     const bool lit_mode = pass.mode == RenderMode::composite || pass.mode == RenderMode::isosurface;
     const bool illuminate = lit_mode && pass.illumination.has_value() && !pass.lights.empty();
@@ -402,6 +413,7 @@ PreparedScene prepare_scene(std::span<const Pass> passes, const Camera& camera, 
     p.clip_count = static_cast<int>(pp.clips.size());
     set_mode_params(pass, p);
     p.transfer = transfer_params(pass, at);
+    p.interpolation = static_cast<int>(pass.interpolation);
     scene.passes.push_back(std::move(pp));
   }
   warn_extent_mismatch(passes, warn);

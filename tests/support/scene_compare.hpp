@@ -157,7 +157,8 @@ class SceneComparison {
         !same(x.element_size, y.element_size, path + ".element_size") ||
         !same(x.step, y.step, path + ".step") || !same(x.lights, y.lights, path + ".lights") ||
         !same_value(x.allow_nonfinite, y.allow_nonfinite, path + ".allow_nonfinite") ||
-        !same_value(x.gradient_mode, y.gradient_mode, path + ".gradient_mode")) {
+        !same_value(x.gradient_mode, y.gradient_mode, path + ".gradient_mode") ||
+        !same_value(x.interpolation, y.interpolation, path + ".interpolation")) {
       return false;
     }
     if (x.masks.size() != y.masks.size()) return differ(path + ".masks", "mask counts differ");
