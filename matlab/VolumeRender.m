@@ -63,6 +63,9 @@ classdef VolumeRender < handle
     %     IsosurfaceValue    - 'Isosurface': level of FactorEmission * VolumeEmission [0.5]
     %     Attenuation        - 'AttenuatedMaximumIntensityProjection': attenuation per
     %                          unit of value per voxel length [1]
+    %     Interpolation      - 'trilinear', 'cubic_bspline' or 'catmull_rom': the filter
+    %                          VolumeEmission and VolumeAbsorption are sampled with
+    %                          (values and gradients) ['trilinear'] (docs/interpolation.md)
     %     Channels           - further passes: a VolumeRender or a cell of them,
     %                          rendered with this one's camera and image [[]]
     %     PassCombine        - 'sum' | 'composite': how this pass and its Channels
@@ -191,6 +194,12 @@ classdef VolumeRender < handle
         % Attenuation  >= 0; how fast 'AttenuatedMaximumIntensityProjection' dims samples
         %   behind bright ones (per unit of value per voxel length; 0 = the plain MIP).
         Attenuation = 1.0;
+        % Interpolation  The filter VolumeEmission and VolumeAbsorption are sampled with
+        %   between voxel centres, for the values and the gradient (docs/interpolation.md):
+        %   'trilinear'      the SPEC's 8-voxel filter (default, fastest)
+        %   'cubic_bspline'  the cubic B-spline through the voxel values (smooth, C2 shading)
+        %   'catmull_rom'    the Catmull-Rom cubic (sharper, C1, no extra memory)
+        Interpolation = 'trilinear';
         % Channels  Further passes rendered with this one: a VolumeRender or a 1xN cell of
         %   them (in MATLAB also a VolumeRender array). Each gives its volumes, factors, colour, mask, opacity threshold,
         %   element size and lights; this object gives the camera, ImageResolution, stereo
@@ -641,6 +650,15 @@ classdef VolumeRender < handle
             this.RenderingStyle = char(v);
         end
 
+        function set.Interpolation(this, v)
+            names = {'trilinear', 'cubic_bspline', 'catmull_rom'};
+            if ~ischar(v) || ~any(strcmp(v, names))
+                error('volren:invalidArgument', ...
+                      'Interpolation must be one of ''trilinear'', ''cubic_bspline'', ''catmull_rom''');
+            end
+            this.Interpolation = v;
+        end
+
         function set.IsosurfaceValue(this, v)
             this.IsosurfaceValue = VolumeRender.realScalar(v, 'IsosurfaceValue');
         end
@@ -778,6 +796,7 @@ classdef VolumeRender < handle
             cfg.mode = VolumeRender.modeName(this.RenderingStyle);
             cfg.isoLevel = this.IsosurfaceValue;
             cfg.attenuation = this.Attenuation;
+            cfg.interpolation = this.Interpolation;
             cfg.step = 0;
             % Transfer functions: evenly spread rows become [position ...] points.
             if ischar(this.Colormap)

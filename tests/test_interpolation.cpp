@@ -221,6 +221,40 @@ TEST(Interpolation, CubicSamplesMatchTheReferenceEverywhere) {
   }
 }
 
+// A cubic filter rings below 0 next to a spike; a volume without negative voxels samples to
+// >= 0 (no negative absorption or light), a signed one keeps the ringing.
+TEST(Interpolation, NonNegativeVolumesSampleToAtLeastZero) {
+  const Dims d{9, 9, 9};
+  std::vector<float> spike(d.count(), 0.0f);
+  spike[4 + 9 * (4 + 9 * 4)] = 1.0f;
+  std::vector<float> signed_spike = spike;
+  signed_spike[0] = -0.01f;  // one negative voxel, far away
+  for (Interpolation kind : {Interpolation::cubic_bspline, Interpolation::catmull_rom}) {
+    SCOPED_TRACE(volren::to_string(kind));
+    const int code = kind == Interpolation::cubic_bspline ? volren::core::kInterpBspline
+                                                          : volren::core::kInterpCatmullRom;
+    for (bool non_negative : {true, false}) {
+      const Volume v = Volume::from_vector(d, non_negative ? spike : signed_spike);
+      const Volume c = kind == Interpolation::cubic_bspline ? volren::bspline_coefficients(v) : v;
+      const std::vector<double> taps =
+          kind == Interpolation::cubic_bspline
+              ? volren::test::reference_bspline_coefficients(v)
+              : std::vector<double>(v.view<float>().begin(), v.view<float>().end());
+      // Between the spike's neighbours the raw cubic is negative (ringing).
+      const Vec3 q{q_of(5.5, 9), q_of(4.0, 9), q_of(4.0, 9)};
+      const double raw = volren::test::reference_cubic_sample(taps, d, kind, q.x, q.y, q.z);
+      ASSERT_LT(raw, -1e-3);
+      const float got = volren::core::sample_cubic(
+          view_of(c), q, code, volren::core::cubic_floor(v.stats().negative == 0));
+      if (non_negative) {
+        EXPECT_EQ(got, 0.0f);
+      } else {
+        EXPECT_NEAR(got, raw, 1e-6);
+      }
+    }
+  }
+}
+
 volren::Camera tilted() {
   volren::Camera cam;
   cam.rotate(20.0, -30.0, 10.0);

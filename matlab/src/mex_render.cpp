@@ -236,6 +236,10 @@ PassConfig read_pass(const mxArray* cfg, const std::vector<volren::Volume>& vols
   if (const mxArray* v = mxGetField(cfg, 0, "attenuation")) {
     pass.attenuation = static_cast<float>(scalar(v, "Attenuation"));
   }
+  // Interpolation (docs/interpolation.md).
+  if (const mxArray* v = mxGetField(cfg, 0, "interpolation")) {
+    pass.interpolation = volren::parse_interpolation(text(v, "Interpolation"), "Interpolation");
+  }
   {
     const mxArray* units = mxGetField(cfg, 0, "clipUnits");
     pass.clipping = clipping_of(mxGetField(cfg, 0, "clipPlanes"), mxGetField(cfg, 0, "clipBoxes"),

@@ -35,6 +35,8 @@ function run_example(file, data, outdir)
         case 'example_mip'
             expected = {'mip.png', image; 'mip_attenuated.png', image; ...
                         'mip_average.png', image; 'isosurface.png', image};
+        case 'example_interpolation'
+            expected = {'isosurface_trilinear.png', image; 'isosurface_cubic_bspline.png', image};
         case 'example_stereo'
             expected = {'stereo_anaglyph.png', image; ...
                         'stereo_side_by_side.png', [image(1), 2 * image(2)]};

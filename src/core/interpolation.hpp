@@ -85,9 +85,12 @@ VOLREN_HD_INLINE float cubic_typed(const T* d, int nx, int ny, int nz, Vec3 q, i
   return sum;
 }
 
-/// Cubic sample of `v` at q through its window. For kInterpBspline `v` holds the B-spline
-/// coefficients (float32), for kInterpCatmullRom the voxels themselves.
-VOLREN_HD_INLINE float sample_cubic(const VolumeView& v, Vec3 q, int kind) {
+/// Cubic sample of `v` at q, at least `floor`, through its window. For kInterpBspline `v` holds
+/// the B-spline coefficients (float32), for kInterpCatmullRom the voxels themselves. `floor` is 0
+/// for a volume without negative voxels (a cubic filter rings below 0 next to an edge, which
+/// would be negative absorption and light) and -infinity otherwise.
+VOLREN_HD_INLINE float sample_cubic(const VolumeView& v, Vec3 q, int kind,
+                                    float floor = -3.402823466e+38f) {
   float s;
   switch (v.type) {
     case SampleType::uint16:
@@ -101,7 +104,13 @@ VOLREN_HD_INLINE float sample_cubic(const VolumeView& v, Vec3 q, int kind) {
       s = cubic_typed(static_cast<const float*>(v.data), v.nx, v.ny, v.nz, q, kind);
       break;
   }
+  s = s < floor ? floor : s;
   return apply_window(v.window, s);
+}
+
+/// The `floor` of sample_cubic for a volume with or without negative voxels.
+VOLREN_HD_INLINE float cubic_floor(bool non_negative) {
+  return non_negative ? 0.0f : -3.402823466e+38f;
 }
 
 /// The software sampler of a pass with a cubic filter: E and A (values and the central
@@ -112,21 +121,23 @@ struct CubicSoftwareSampler : SoftwareSamplerT<float> {
   VolumeView cubic_emission;
   VolumeView cubic_absorption;
   int kind = kInterpBspline;
+  float emission_floor = -3.402823466e+38f;  ///< see sample_cubic
+  float absorption_floor = -3.402823466e+38f;
 
   VOLREN_HD_INLINE float sample_emission(Vec3 q) const {
-    return sample_cubic(cubic_emission, q, kind);
+    return sample_cubic(cubic_emission, q, kind, emission_floor);
   }
   /// (E(q + dq.x*e_x) - E(q - dq.x*e_x), likewise y, z) of the cubic E: core::gradient_at's
   /// central differences, taken of the cubic samples.
   VOLREN_HD_INLINE Vec3 emission_differences(Vec3 q, Vec3 dq) const {
-    auto E = [this](Vec3 p) { return sample_cubic(cubic_emission, p, kind); };
+    auto E = [this](Vec3 p) { return sample_cubic(cubic_emission, p, kind, emission_floor); };
     return {E({q.x + dq.x, q.y, q.z}) - E({q.x - dq.x, q.y, q.z}),
             E({q.x, q.y + dq.y, q.z}) - E({q.x, q.y - dq.y, q.z}),
             E({q.x, q.y, q.z + dq.z}) - E({q.x, q.y, q.z - dq.z})};
   }
   VOLREN_HD_INLINE void sample_emission_absorption(Vec3 q, float& e, float& a) const {
-    e = sample_cubic(cubic_emission, q, kind);
-    a = absorption_is_emission ? e : sample_cubic(cubic_absorption, q, kind);
+    e = sample_cubic(cubic_emission, q, kind, emission_floor);
+    a = absorption_is_emission ? e : sample_cubic(cubic_absorption, q, kind, absorption_floor);
   }
 };
 

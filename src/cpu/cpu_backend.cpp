@@ -122,6 +122,8 @@ core::CubicSoftwareSampler make_cubic_sampler(const Pass& pass, BsplineCache& ca
   };
   s.cubic_emission = cubic_view(*pass.emission);
   s.cubic_absorption = s.absorption_is_emission ? s.cubic_emission : cubic_view(*pass.absorption);
+  s.emission_floor = core::cubic_floor(pass.emission->stats().negative == 0);
+  s.absorption_floor = core::cubic_floor(pass.absorption->stats().negative == 0);
   return s;
 }
 

@@ -714,6 +714,7 @@ class CudaBackend final : public detail::BackendImpl {
     CubicRole r;
     r.role = bspline && !v.is_constant() ? role(bspline_.coefficients_for(v, false)) : role(v);
     r.role.window = detail::sample_window_of(v);
+    r.floor = core::cubic_floor(v.stats().negative == 0);
     if (v.is_constant()) r.role.value = core::apply_window(r.role.window, v.at(0, 0, 0));
     const Dims d = v.dims();
     r.nx = static_cast<int>(d.x);

@@ -40,6 +40,7 @@ struct TextureRole {
 struct CubicRole {
   TextureRole role;  ///< the texture (coefficients or voxels), its scale and the volume's window
   int nx = 1, ny = 1, nz = 1;
+  float floor = -3.402823466e+38f;  ///< core::sample_cubic's floor
 
   /// Positions (normalized) and weights of the linear fetches along one axis.
   struct AxisTaps {
@@ -89,7 +90,8 @@ struct CubicRole {
       }
       sum += z.w[c] * plane;
     }
-    return core::apply_window(role.window, role.scale * sum);
+    sum *= role.scale;
+    return core::apply_window(role.window, sum < floor ? floor : sum);
   }
 };
 

@@ -86,9 +86,12 @@ struct CubicField {
       : taps(kind == Interpolation::cubic_bspline ? reference_bspline_coefficients(v) : voxels(v)),
         dims(v.dims()),
         kind(kind),
-        window(v.effective_window()) {}
+        window(v.effective_window()),
+        non_negative(v.stats().negative == 0) {}
   double operator()(D3 q) const {
-    const double s = reference_cubic_sample(taps, dims, kind, q.x, q.y, q.z);
+    double s = reference_cubic_sample(taps, dims, kind, q.x, q.y, q.z);
+    // A volume without negative voxels samples to >= 0 (no ringing below 0).
+    if (non_negative) s = std::max(s, 0.0);
     if (!window) return s;
     return std::clamp((s - window->lo) / (window->hi - window->lo), 0.0, 1.0);
   }
@@ -96,6 +99,7 @@ struct CubicField {
   Dims dims;
   Interpolation kind;
   std::optional<Window> window;
+  bool non_negative;
 };
 
 }  // namespace

@@ -25,7 +25,8 @@ std::vector<double> reference_bspline_coefficients(const Volume& volume);
 double reference_cubic_sample(const std::vector<double>& taps, const Dims& d, Interpolation kind,
                               double qx, double qy, double qz);
 
-/// Renders one composite pass (E, A cubic through their windows; on-the-fly gradient as central
+/// Renders one composite pass (E, A cubic, at least 0 for a volume without negative voxels,
+/// through their windows; on-the-fly gradient as central
 /// differences of the cubic E; reflection and illumination table trilinear; no masks, clipping
 /// or transfer functions) as H*W*4 doubles, row 0 first. With `mip` the pass's maximum
 /// intensity projection max_k f_e * E(q_k) instead ((m C, 1) per pixel).
