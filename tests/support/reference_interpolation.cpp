@@ -10,6 +10,7 @@
 #include <optional>
 
 #include "support/reference.hpp"
+#include "support/reference_field.hpp"
 
 namespace volren::test {
 namespace {
@@ -66,15 +67,10 @@ double weight(Interpolation kind, int tap, double t) {
   return 0.0;
 }
 
-struct D3 {
-  double x, y, z;
-};
-D3 operator+(D3 a, D3 b) { return {a.x + b.x, a.y + b.y, a.z + b.z}; }
-D3 operator-(D3 a, D3 b) { return {a.x - b.x, a.y - b.y, a.z - b.z}; }
-D3 operator*(double s, D3 a) { return {s * a.x, s * a.y, s * a.z}; }
-double dot(D3 a, D3 b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
-double norm(D3 a) { return std::sqrt(dot(a, a)); }
-D3 d3(Vec3 v) { return {v.x, v.y, v.z}; }
+using ref::D3;
+using ref::dot;
+using ref::norm;
+D3 d3(Vec3 v) { return ref::to_d3(v); }
 double angle(D3 a, D3 b) {
   const double d = norm(a) * norm(b);
   return d <= 1e-30 ? 0.0 : std::acos(std::clamp(dot(a, b) / d, -1.0, 1.0));
