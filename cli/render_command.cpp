@@ -22,6 +22,7 @@
 #include "volren/movie.hpp"
 #include "volren/renderer.hpp"
 #include "volren/scene.hpp"
+#include "volren/shading.hpp"
 
 namespace volren_cli {
 
@@ -55,6 +56,8 @@ struct RenderCommand::Args {
   std::string clip_units = "box";
   std::string mode;  ///< --mode: every pass's rendering mode
   std::optional<float> iso_level;
+  std::string shading;           ///< --shading: every pass's shading model
+  std::vector<float> headlight;  ///< --headlight R G B: every pass's headlight colour
 };
 
 namespace {
@@ -144,6 +147,27 @@ void apply_mode_flags(const Args& args, volren::Scene& scene) {
   for (volren::Pass& pass : scene.passes) {
     if (mode) pass.mode = *mode;
     if (args.iso_level) pass.iso_level = *args.iso_level;
+  }
+}
+
+/// --shading and --headlight replace every pass's shading model and headlight
+/// (docs/shading.md); the library checks the headlight's colour.
+template <class Args>
+void apply_shading_flags(const Args& args, volren::Scene& scene) {
+  std::optional<volren::ShadingModel> model;
+  if (!args.shading.empty()) model = volren::parse_shading_model(args.shading, "--shading");
+  for (volren::Pass& pass : scene.passes) {
+    if (model) pass.shading.model = *model;
+    if (args.headlight.size() == 3) {
+      pass.shading.headlight =
+          volren::Vec3{args.headlight[0], args.headlight[1], args.headlight[2]};
+      try {
+        volren::validate_shading(pass.shading, "shading");
+      } catch (const Error& e) {
+        if (e.argument() != "shading.headlight") throw;
+        throw Error(e.category(), "--headlight", e.rule());
+      }
+    }
   }
 }
 
@@ -352,6 +376,14 @@ RenderCommand::RenderCommand(CLI::App& app) : args_(std::make_unique<Args>()) {
                        "attenuated_mip | isosurface (overrides the scene; docs/modes.md)");
   command_->add_option("--iso-level", a.iso_level,
                        "Isosurface level of every pass's value f_e * E (overrides the scene)");
+  command_->add_option("--shading", a.shading,
+                       "Shading model of every pass: table | lambert | blinn_phong | none "
+                       "(overrides the scene; docs/shading.md)");
+  command_
+      ->add_option("--headlight", a.headlight,
+                   "Headlight colour R G B of every pass: a light at the eye, added to the "
+                   "pass's lights (docs/shading.md)")
+      ->expected(3);
   command_->add_flag("-v,--verbose", a.verbose,
                      "Print backend, device, image size and render time to stderr");
   command_->add_flag("-q,--quiet", a.quiet,
@@ -415,6 +447,7 @@ int RenderCommand::run() const {
   apply_camera_flags(args, scene);
   apply_clip_flags(args, scene);
   apply_mode_flags(args, scene);
+  apply_shading_flags(args, scene);
   for (const std::string& c : args.colormaps) {
     volren::apply_colormap_choice(scene.passes, c, "--colormap");
   }

@@ -18,6 +18,7 @@ add_library(volren STATIC
   model/limits.cpp
   model/mask.cpp
   model/render_mode.cpp
+  model/shading.cpp
   model/math.cpp
   model/phantom.cpp
   model/transfer.cpp

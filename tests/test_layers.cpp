@@ -34,7 +34,7 @@ int public_rank(const std::string& name) {
       {"formats.hpp", kIo},       {"movie.hpp", kIo},           {"build_info.hpp", kIo},
       {"scene.hpp", kIo},         {"stereo.hpp", kFrames},      {"frames.hpp", kFrames},
       {"volren.hpp", kFrontEnd},  {"clipping.hpp", kModel},     {"render_mode.hpp", kModel},
-      {"combine.hpp", kRender},   {"transfer.hpp", kModel},
+      {"combine.hpp", kRender},   {"transfer.hpp", kModel},     {"shading.hpp", kModel},
   };
   const auto it = ranks.find(name);
   return it == ranks.end() ? -1 : it->second;

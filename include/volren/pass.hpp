@@ -11,6 +11,7 @@
 #include "volren/light.hpp"
 #include "volren/math.hpp"
 #include "volren/render_mode.hpp"
+#include "volren/shading.hpp"
 #include "volren/transfer.hpp"
 #include "volren/volume.hpp"
 
@@ -136,6 +137,9 @@ struct Pass {
   std::optional<OpacityCurve> opacity;
   /// The absorption is multiplied by this curve of |grad v| (world units, SPEC §5).
   std::optional<OpacityCurve> gradient_opacity;
+
+  // Shading (docs/shading.md): the model of the reflected light and an optional headlight.
+  Shading shading;
 
   bool has_precomputed_gradient() const {
     return gradient_x.has_value() && gradient_y.has_value() && gradient_z.has_value();

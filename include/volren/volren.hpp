@@ -22,6 +22,7 @@
 #include "volren/pass.hpp"
 #include "volren/phantom.hpp"
 #include "volren/render_mode.hpp"
+#include "volren/shading.hpp"
 #include "volren/renderer.hpp"
 #include "volren/scene.hpp"
 #include "volren/stereo.hpp"

@@ -8,6 +8,7 @@
 
 #include "core/kernel_params.hpp"
 #include "core/ray.hpp"
+#include "core/shading.hpp"
 #include "core/transfer.hpp"
 
 namespace volren::core {
@@ -72,23 +73,28 @@ VOLREN_HD_INLINE Vec3 gradient_at(const PassParams& P, const Sampler& S, Vec3 q)
   return hadamard(P.grad_scale, S.emission_differences(q, P.grad_dq));
 }
 
-/// Reflected light sum_l r * I_l * K_l * C at one sample, before the factor r
-/// and the colour C are applied (the caller multiplies).
+/// Reflected light at one sample for material colour c, before the factor r (the caller
+/// multiplies), in the pass's shading model (docs/shading.md): the table's sum_l I_l K_l * c
+/// (SPEC §5), or analytic_light() (core/shading.hpp). The composite (shade_sample), the
+/// isosurface (shade_isosurface) and the combined march all shade through this function.
 template <class Sampler>
-VOLREN_HD_INLINE Vec3 illumination_at(const PassParams& P, const Sampler& S, Vec3 p, Vec3 q,
-                                      Vec3 eye) {
+VOLREN_HD_INLINE Vec3 reflected_light(const PassParams& P, const Sampler& S, Vec3 p, Vec3 q,
+                                      Vec3 eye, Vec3 c) {
   const Vec3 g = gradient_at(P, S, q);
   const float glen = length(g);
-  Vec3 sum{0.0f, 0.0f, 0.0f};
-  if (!(glen > 1e-12f)) return sum;  // no defined normal: no reflected light
+  // No defined normal: no reflected light (Blinn-Phong keeps its ambient term).
+  if (!(glen > 1e-12f)) return light_without_normal(P, c);
   const Vec3 n = g / (-glen);
+  if (P.shading != kShadingTable) return analytic_light(P, n, p, eye, c);
+  Vec3 sum{0.0f, 0.0f, 0.0f};
   const Vec3 li = eye - p;  // towards the eye
   const float alpha_l = angle_between(n, li) * kInvPi;
   const Vec3 li_perp = li - dot(li, n) * n;
   const float li_perp_len = length(li_perp);
   const bool li_degenerate = !(li_perp_len > 1e-6f * length(li));
-  for (int l = 0; l < P.light_count; ++l) {
-    const Light light = P.lights[l];
+  const int count = shading_light_count(P);
+  for (int l = 0; l < count; ++l) {
+    const Light light = shading_light(P, l, eye);
     const Vec3 lo = light.position - p;  // towards the light
     const float beta_l = angle_between(n, lo) * kInvPi;
     const Vec3 lo_perp = lo - dot(lo, n) * n;
@@ -99,7 +105,7 @@ VOLREN_HD_INLINE Vec3 illumination_at(const PassParams& P, const Sampler& S, Vec
     const float I = S.sample_illumination({alpha_l, beta_l, gamma_l});
     sum = sum + I * light.color;
   }
-  return sum;
+  return hadamard(sum, c);
 }
 
 /// Whether q lies inside the pass's mask: the postfix program evaluated with a
@@ -134,8 +140,7 @@ VOLREN_HD_INLINE Vec3 shade_sample(const PassParams& P, const Sampler& S, Vec3 p
   if (P.illuminate) {
     const float r = f_r * S.sample_reflection(q);
     if (r != 0.0f) {
-      const Vec3 light = illumination_at(P, S, p, q, eye);
-      s = s + r * hadamard(light, material_color(P, S, v));
+      s = s + r * reflected_light(P, S, p, q, eye, material_color(P, S, v));
     }
   }
   return s;

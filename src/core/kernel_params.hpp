@@ -105,6 +105,11 @@ struct PassParams {
   float value_hi;
   // Transfer functions (colormap, opacity curves).
   TransferParams transfer;
+  // Shading (core/shading.hpp, docs/shading.md).
+  int shading;     ///< kShadingTable ... kShadingNone (volren::ShadingModel's order)
+  bool headlight;  ///< a light at the eye (the ray's origin) of headlight_color
+  Vec3 headlight_color;
+  float k_ambient, k_diffuse, k_specular, shininess;  ///< Blinn-Phong material
 };
 
 /// PassParams::mode codes, in volren::RenderMode's order.

@@ -41,7 +41,7 @@ VOLREN_HD_INLINE float sample_value(const PassParams& P, const Sampler& S, Vec3 
 constexpr int kIsoBisections = 12;
 
 /// The isosurface pixel of a crossing between t_lo (u < level) and t_hi (u >= level): the
-/// bisected hit point, shaded with the reflected light there (illumination_at, times r and the
+/// bisected hit point, shaded with the reflected light there (reflected_light, times r, of the
 /// colour of the level), or the colour of the level alone when the pass has no reflected light.
 template <class Sampler>
 VOLREN_HD_INLINE Rgba shade_isosurface(const PassParams& P, const Sampler& S, const Ray& ray,
@@ -66,8 +66,7 @@ VOLREN_HD_INLINE Rgba shade_isosurface(const PassParams& P, const Sampler& S, co
   Vec3 s = c;
   if (P.illuminate) {
     const float r = f_r * S.sample_reflection(q);
-    s = r == 0.0f ? Vec3{0.0f, 0.0f, 0.0f}
-                  : r * hadamard(illumination_at(P, S, p, q, ray.origin), c);
+    s = r == 0.0f ? Vec3{0.0f, 0.0f, 0.0f} : r * reflected_light(P, S, p, q, ray.origin, c);
   }
   return {s.x, s.y, s.z, 1.0f};
 }

@@ -650,7 +650,7 @@ class CudaBackend final : public detail::BackendImpl {
 
   /// The non-constant volumes the integrator will sample, one entry per id
   /// with all its roles. Reflection, gradients and the illumination table are
-  /// only sampled when the pass has reflected light.
+  /// only sampled when the pass has reflected light (the table only in the table model).
   static std::vector<VolumeUse> collect_uses(const detail::PreparedScene& scene) {
     std::vector<VolumeUse> uses;
     std::map<std::uint64_t, std::size_t> index;
@@ -678,7 +678,8 @@ class CudaBackend final : public detail::BackendImpl {
         add(*p.gradient_y, "gradient_y", i);
         add(*p.gradient_z, "gradient_z", i);
       }
-      add(*p.illumination, "illumination", i);
+      // The table is sampled only by the table model (core/shading.hpp).
+      if (pp.params.shading == core::kShadingTable) add(*p.illumination, "illumination", i);
     }
     return uses;
   }
@@ -714,7 +715,7 @@ class CudaBackend final : public detail::BackendImpl {
         s.gradient[1] = role(*p.gradient_y);
         s.gradient[2] = role(*p.gradient_z);
       }
-      s.illumination = role(*p.illumination);
+      if (pp.params.shading == core::kShadingTable) s.illumination = role(*p.illumination);
     }
     return s;
   }

@@ -362,6 +362,42 @@ void parse_pass_mode(const json& j, const std::string& path, Pass& pass) {
   }
 }
 
+/// The shading keys of a pass (docs/shading.md): "shading" is a model name or
+/// {"blinn_phong": {"ambient", "diffuse", "specular", "shininess"}} (each optional); "headlight"
+/// is the headlight's colour [r, g, b].
+void parse_pass_shading(const json& j, const std::string& path, Pass& pass) {
+  if (const json* v = find(j, "shading")) {
+    const std::string at = member(path, "shading");
+    if (v->is_string()) {
+      pass.shading.model = parse_shading_model(v->get<std::string>(), at);
+    } else if (v->is_object()) {
+      check_keys(*v, at, {"blinn_phong"});
+      const json* bp = find(*v, "blinn_phong");
+      if (bp == nullptr) {
+        fail(at, "expected a model name or {\"blinn_phong\": {...}}, got an empty object");
+      }
+      const std::string bat = member(at, "blinn_phong");
+      object_at(*bp, bat);
+      check_keys(*bp, bat, {"ambient", "diffuse", "specular", "shininess"});
+      pass.shading.model = ShadingModel::blinn_phong;
+      BlinnPhong& m = pass.shading.blinn_phong;
+      const std::pair<float*, const char*> terms[] = {{&m.ambient, "ambient"},
+                                                      {&m.diffuse, "diffuse"},
+                                                      {&m.specular, "specular"},
+                                                      {&m.shininess, "shininess"}};
+      for (const auto& [value, name] : terms) {
+        if (const json* t = find(*bp, name)) *value = finite_float(*t, member(bat, name));
+      }
+    } else {
+      fail(at, "expected a model name (a string) or {\"blinn_phong\": {...}}, " + got(*v));
+    }
+  }
+  if (const json* v = find(j, "headlight")) {
+    pass.shading.headlight = vec3(*v, member(path, "headlight"));
+  }
+  validate_shading(pass.shading, member(path, "shading"));
+}
+
 Pass parse_pass(const json& j, const std::string& path,
                 const std::map<std::string, Volume>& volumes,
                 const std::vector<Light>& scene_lights, const std::map<std::string, Mask>& masks,
@@ -371,7 +407,7 @@ Pass parse_pass(const json& j, const std::string& path,
              {"emission", "absorption", "reflection", "illumination", "factors", "color",
               "opacity_threshold", "element_size", "gradient", "step", "lights", "mask",
               "allow_nonfinite", "clip", "mode", "iso_level", "attenuation", "colormap", "opacity",
-              "gradient_opacity"});
+              "gradient_opacity", "shading", "headlight"});
   Pass pass;
   pass.emission = volume_ref(require(j, path, "emission"), member(path, "emission"), volumes);
   pass.absorption = volume_ref(require(j, path, "absorption"), member(path, "absorption"), volumes);
@@ -438,6 +474,7 @@ Pass parse_pass(const json& j, const std::string& path,
   }
   parse_pass_mode(j, path, pass);
   scene_detail::parse_pass_transfer(j, path, pass);
+  parse_pass_shading(j, path, pass);
   check_finite_voxels(pass, j, path, volumes);
   return pass;
 }

@@ -579,6 +579,25 @@ class Writer {
       o.add("attenuation", num(p.attenuation, member(path, "attenuation")));
     }
     scene_detail::write_pass_transfer(p, path, o);
+    // Shading (docs/shading.md): the model where it is not the table, the headlight where set.
+    const std::string shading = member(path, "shading");
+    if (p.shading.model == ShadingModel::blinn_phong) {
+      const BlinnPhong& m = p.shading.blinn_phong;
+      const std::string bat = member(shading, "blinn_phong");
+      Value bp = Value::object();
+      bp.add("ambient", num(m.ambient, member(bat, "ambient")));
+      bp.add("diffuse", num(m.diffuse, member(bat, "diffuse")));
+      bp.add("specular", num(m.specular, member(bat, "specular")));
+      bp.add("shininess", num(m.shininess, member(bat, "shininess")));
+      Value sh = Value::object();
+      sh.add("blinn_phong", std::move(bp));
+      o.add("shading", std::move(sh));
+    } else if (p.shading.model != ShadingModel::table) {
+      o.add("shading", Value::scalar(std::string("\"") + to_string(p.shading.model) + "\""));
+    }
+    if (p.shading.headlight) {
+      o.add("headlight", vec(*p.shading.headlight, member(path, "headlight")));
+    }
     return o;
   }
 

@@ -5,6 +5,7 @@
 #include <cstddef>
 
 #include "core/occupancy.hpp"
+#include "core/shading.hpp"
 #include "render/backend.hpp"
 
 namespace volren::core {
@@ -138,6 +139,8 @@ UniformRuns uniform_runs_for(const Pass& pass, const PassParams& params, int cel
   const Volume& a = *pass.absorption;
   if (params.illuminate) {
     if (params.precomputed_gradient) return runs;
+    // Blinn-Phong's ambient term lights samples without a normal (core/shading.hpp).
+    if (params.shading == core::kShadingBlinnPhong && params.k_ambient != 0.0f) return runs;
     if (!e.is_constant()) {
       // Central differences at q +- grad_dq reach grad_dq * n voxels away,
       // plus one voxel of the trilinear footprint and one of rounding.

@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <string>
 
+#include "core/shading.hpp"
 #include "volren/error.hpp"
 
 namespace volren::detail {
@@ -191,6 +192,33 @@ void value_bounds(const Pass& pass, float& lo, float& hi) {
   hi = static_cast<float>(u_hi);
 }
 
+/// Whether the pass's shading model gives reflected light at all: the table needs a table and
+/// a light (its list or the headlight), Lambert a light, Blinn-Phong a light or its ambient term.
+bool shading_reflects(const Pass& pass) {
+  const bool light = !pass.lights.empty() || pass.shading.headlight.has_value();
+  switch (pass.shading.model) {
+    case ShadingModel::table:
+      return pass.illumination.has_value() && light;
+    case ShadingModel::lambert:
+      return light;
+    case ShadingModel::blinn_phong:
+      return light || pass.shading.blinn_phong.ambient != 0.0f;
+    case ShadingModel::none:
+      return false;
+  }
+  return false;
+}
+
+void set_shading_params(const Shading& shading, core::PassParams& p) {
+  p.shading = static_cast<int>(shading.model);
+  p.headlight = shading.headlight.has_value();
+  p.headlight_color = shading.headlight.value_or(Vec3{0.0f, 0.0f, 0.0f});
+  p.k_ambient = shading.blinn_phong.ambient;
+  p.k_diffuse = shading.blinn_phong.diffuse;
+  p.k_specular = shading.blinn_phong.specular;
+  p.shininess = shading.blinn_phong.shininess;
+}
+
 void set_mode_params(const Pass& pass, core::PassParams& p) {
   p.mode = static_cast<int>(pass.mode);
   p.iso_level = pass.iso_level;
@@ -304,12 +332,15 @@ PreparedScene prepare_scene(std::span<const Pass> passes, const Camera& camera, 
             at + ".factors.absorption: is negative (" + str(pass.factors.absorption) + ")"});
     }
     check_mode(pass, at);
+    validate_shading(pass.shading, at + ".shading");
     // Only the composite and the isosurface draw reflected light.
     const bool lit_mode = pass.mode == RenderMode::composite || pass.mode == RenderMode::isosurface;
-    const bool illuminate = lit_mode && pass.illumination.has_value() && !pass.lights.empty();
-    if (lit_mode && !illuminate) {
+    const bool illuminate = lit_mode && shading_reflects(pass);
+    if (lit_mode && !illuminate && pass.shading.model != ShadingModel::none) {
       warn({"no_reflected_light",
-            at + ": no illumination table or no lights, so no reflected light is rendered"});
+            at + (pass.shading.model == ShadingModel::table
+                      ? ": no illumination table or no lights, so no reflected light is rendered"
+                      : ": no lights and no headlight, so no reflected light is rendered")});
     }
 
     if (pass.masks.size() > 1) {
@@ -402,6 +433,7 @@ PreparedScene prepare_scene(std::span<const Pass> passes, const Camera& camera, 
     p.clip_count = static_cast<int>(pp.clips.size());
     set_mode_params(pass, p);
     p.transfer = transfer_params(pass, at);
+    set_shading_params(pass.shading, p);
     scene.passes.push_back(std::move(pp));
   }
   warn_extent_mismatch(passes, warn);
@@ -556,6 +588,7 @@ void check_rendered_image(std::span<const Pass> passes, Image& image,
     for (std::size_t l = 0; l < pass.lights.size(); ++l) {
       consider3(pass.lights[l].color, at + ".lights[" + std::to_string(l) + "].color");
     }
+    if (pass.shading.headlight) consider3(*pass.shading.headlight, at + ".shading.headlight");
     for (const MaskedFactors& mf : pass.masks) {
       consider(mf.factors.emission, at + ".masks[0].factors.emission");
       consider(mf.factors.absorption, at + ".masks[0].factors.absorption");

@@ -168,6 +168,25 @@ class SceneComparison {
         return false;
       }
     }
+    if (!same_value(x.shading.model, y.shading.model, path + ".shading.model") ||
+        !same_value(x.shading.headlight.has_value(), y.shading.headlight.has_value(),
+                    path + ".shading.headlight")) {
+      return false;
+    }
+    if (x.shading.headlight &&
+        !same(*x.shading.headlight, *y.shading.headlight, path + ".shading.headlight")) {
+      return false;
+    }
+    if (x.shading.model == ShadingModel::blinn_phong) {
+      const BlinnPhong &m = x.shading.blinn_phong, &n = y.shading.blinn_phong;
+      const std::string at = path + ".shading.blinn_phong";
+      if (!same(m.ambient, n.ambient, at + ".ambient") ||
+          !same(m.diffuse, n.diffuse, at + ".diffuse") ||
+          !same(m.specular, n.specular, at + ".specular") ||
+          !same(m.shininess, n.shininess, at + ".shininess")) {
+        return false;
+      }
+    }
     return same(x.clipping, y.clipping, path + ".clipping");
   }
 
