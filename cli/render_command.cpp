@@ -23,6 +23,7 @@
 #include "volren/movie.hpp"
 #include "volren/renderer.hpp"
 #include "volren/scene.hpp"
+#include "volren/shading.hpp"
 
 namespace volren_cli {
 
@@ -57,6 +58,8 @@ struct RenderCommand::Args {
   std::string mode;  ///< --mode: every pass's rendering mode
   std::optional<float> iso_level;
   std::string interpolation;  ///< --interpolation: every pass's interpolation
+  std::string shading;           ///< --shading: every pass's shading model
+  std::vector<float> headlight;  ///< --headlight R G B: every pass's headlight colour
 };
 
 namespace {
@@ -156,6 +159,27 @@ void apply_interpolation_flag(const Args& args, volren::Scene& scene) {
   const volren::Interpolation interpolation =
       volren::parse_interpolation(args.interpolation, "--interpolation");
   for (volren::Pass& pass : scene.passes) pass.interpolation = interpolation;
+}
+
+/// --shading and --headlight replace every pass's shading model and headlight
+/// (docs/shading.md); the library checks the headlight's colour.
+template <class Args>
+void apply_shading_flags(const Args& args, volren::Scene& scene) {
+  std::optional<volren::ShadingModel> model;
+  if (!args.shading.empty()) model = volren::parse_shading_model(args.shading, "--shading");
+  for (volren::Pass& pass : scene.passes) {
+    if (model) pass.shading.model = *model;
+    if (args.headlight.size() == 3) {
+      pass.shading.headlight =
+          volren::Vec3{args.headlight[0], args.headlight[1], args.headlight[2]};
+      try {
+        volren::validate_shading(pass.shading, "shading");
+      } catch (const Error& e) {
+        if (e.argument() != "shading.headlight") throw;
+        throw Error(e.category(), "--headlight", e.rule());
+      }
+    }
+  }
 }
 
 /// --view, --azimuth/--elevation, --eye/--up and --distance replace the scene's camera
@@ -366,6 +390,14 @@ RenderCommand::RenderCommand(CLI::App& app) : args_(std::make_unique<Args>()) {
   command_->add_option("--interpolation", a.interpolation,
                        "Interpolation of every pass: trilinear | cubic_bspline | catmull_rom "
                        "(overrides the scene; docs/interpolation.md)");
+  command_->add_option("--shading", a.shading,
+                       "Shading model of every pass: table | lambert | blinn_phong | none "
+                       "(overrides the scene; docs/shading.md)");
+  command_
+      ->add_option("--headlight", a.headlight,
+                   "Headlight colour R G B of every pass: a light at the eye, added to the "
+                   "pass's lights (docs/shading.md)")
+      ->expected(3);
   command_->add_flag("-v,--verbose", a.verbose,
                      "Print backend, device, image size and render time to stderr");
   command_->add_flag("-q,--quiet", a.quiet,
@@ -430,6 +462,7 @@ int RenderCommand::run() const {
   apply_clip_flags(args, scene);
   apply_mode_flags(args, scene);
   apply_interpolation_flag(args, scene);
+  apply_shading_flags(args, scene);
   for (const std::string& c : args.colormaps) {
     volren::apply_colormap_choice(scene.passes, c, "--colormap");
   }

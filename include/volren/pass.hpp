@@ -12,6 +12,7 @@
 #include "volren/light.hpp"
 #include "volren/math.hpp"
 #include "volren/render_mode.hpp"
+#include "volren/shading.hpp"
 #include "volren/transfer.hpp"
 #include "volren/volume.hpp"
 
@@ -142,6 +143,9 @@ struct Pass {
   /// The filter E and A are sampled with, for the pass's values and its on-the-fly gradient
   /// (the other roles stay trilinear); trilinear = SPEC §2.
   Interpolation interpolation = Interpolation::trilinear;
+
+  // Shading (docs/shading.md): the model of the reflected light and an optional headlight.
+  Shading shading;
 
   bool has_precomputed_gradient() const {
     return gradient_x.has_value() && gradient_y.has_value() && gradient_z.has_value();

@@ -23,6 +23,7 @@
 #include "volren/phantom.hpp"
 #include "volren/interpolation.hpp"
 #include "volren/render_mode.hpp"
+#include "volren/shading.hpp"
 #include "volren/renderer.hpp"
 #include "volren/scene.hpp"
 #include "volren/stereo.hpp"
