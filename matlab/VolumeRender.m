@@ -70,6 +70,13 @@ classdef VolumeRender < handle
     %     Colormap           - N x 3 RGB rows or a name ('viridis', 'magma', ...) [[]]
     %     Alphamap           - absorption per value: N values or N x 2 [t a] rows [[]]
     %     DataLimits         - [lo hi] window of VolumeEmission for both maps [[]]
+    %     Shading            - reflected light: 'table' (IlluminationTable, the original
+    %                          model), 'lambert', 'blinn_phong' or 'none' ['table']
+    %                          (docs/shading.md)
+    %     Headlight          - [r g b]: a light at the eye, added to LightSources [[]]
+    %     Ambient, Diffuse, Specular, SpecularExponent
+    %                        - 'blinn_phong' material k_a, k_d, k_s, shininess, as
+    %                          MATLAB's material([ka kd ks n]) [0.1, 0.7, 0.2, 32]
     %
     %   VolumeRender methods:
     %     render               - render an image (H x W x 3 single)
@@ -221,6 +228,29 @@ classdef VolumeRender < handle
         %   (in every role that volume fills). [] = no window; the colormap and alphamap then
         %   use the emission volume's automatic window (0.5th to 99.5th percentile).
         DataLimits = [];
+        % Shading  How a sample reflects light (docs/shading.md), with the normal
+        %   n = -grad/|grad| of VolumeEmission, L towards each light, V towards the eye:
+        %   'table'        the original toolbox's model: IlluminationTable looked up by the
+        %                  angles between n, L and V (no reflected light without a table)
+        %   'lambert'      sum over lights of Color_l * |n . L| * Color (two-sided)
+        %   'blinn_phong'  (Ambient + sum Color_l * Diffuse * |n . L|) * Color
+        %                  + sum Color_l * Specular * max(0, n . H)^SpecularExponent,
+        %                  H = (L + V)/|L + V|: white highlights
+        %   'none'         no reflected light: emission only
+        %   Each is times FactorReflection * VolumeReflection, added to the emission.
+        Shading = 'table';
+        % Headlight  [r g b] colour of a light at the eye, added to LightSources and used by
+        %   every model but 'none'. [] = no headlight.
+        Headlight = [];
+        % Ambient  'blinn_phong': ambient coefficient k_a >= 0 (lights even where the
+        %   gradient is 0).
+        Ambient = 0.1;
+        % Diffuse  'blinn_phong': diffuse coefficient k_d >= 0.
+        Diffuse = 0.7;
+        % Specular  'blinn_phong': specular coefficient k_s >= 0 (highlights not times Color).
+        Specular = 0.2;
+        % SpecularExponent  'blinn_phong': shininess >= 1; larger is a smaller highlight.
+        SpecularExponent = 32;
     end
 
     properties (SetAccess = private, Hidden = true)
@@ -530,6 +560,54 @@ classdef VolumeRender < handle
             this.Alphamap = double(v);
         end
 
+        function set.Shading(this, v)
+            names = {'table', 'lambert', 'blinn_phong', 'none'};
+            if ~(ischar(v) || (isstring(v) && isscalar(v))) || ~any(strcmp(char(v), names))
+                error('volren:invalidArgument', ...
+                      'Shading must be one of ''table'', ''lambert'', ''blinn_phong'', ''none''');
+            end
+            this.Shading = char(v);
+        end
+
+        function set.Headlight(this, v)
+            if ~isempty(v) && (~isnumeric(v) || numel(v) ~= 3 || ~isreal(v) || any(~isfinite(v)))
+                error('volren:invalidArgument', 'Headlight must be a finite [r g b] colour, or []');
+            end
+            this.Headlight = double(v(:)');
+        end
+
+        function set.Ambient(this, v)
+            v = VolumeRender.realScalar(v, 'Ambient');
+            if ~(v >= 0)
+                error('volren:invalidArgument', 'Ambient must be >= 0, got %g', v);
+            end
+            this.Ambient = v;
+        end
+
+        function set.Diffuse(this, v)
+            v = VolumeRender.realScalar(v, 'Diffuse');
+            if ~(v >= 0)
+                error('volren:invalidArgument', 'Diffuse must be >= 0, got %g', v);
+            end
+            this.Diffuse = v;
+        end
+
+        function set.Specular(this, v)
+            v = VolumeRender.realScalar(v, 'Specular');
+            if ~(v >= 0)
+                error('volren:invalidArgument', 'Specular must be >= 0, got %g', v);
+            end
+            this.Specular = v;
+        end
+
+        function set.SpecularExponent(this, v)
+            v = VolumeRender.realScalar(v, 'SpecularExponent');
+            if ~(v >= 1)
+                error('volren:invalidArgument', 'SpecularExponent must be >= 1, got %g', v);
+            end
+            this.SpecularExponent = v;
+        end
+
         function set.DataLimits(this, v)
             if ~isempty(v) && (~isnumeric(v) || numel(v) ~= 2 || any(~isfinite(v)) || ~(v(1) < v(2)))
                 error('volren:invalidArgument', 'DataLimits must be [lo hi] with lo < hi, or []');
@@ -778,6 +856,11 @@ classdef VolumeRender < handle
             cfg.mode = VolumeRender.modeName(this.RenderingStyle);
             cfg.isoLevel = this.IsosurfaceValue;
             cfg.attenuation = this.Attenuation;
+            cfg.shading = this.Shading;
+            cfg.material = [this.Ambient, this.Diffuse, this.Specular, this.SpecularExponent];
+            if ~isempty(this.Headlight)
+                cfg.headlight = this.Headlight;
+            end
             cfg.step = 0;
             % Transfer functions: evenly spread rows become [position ...] points.
             if ischar(this.Colormap)

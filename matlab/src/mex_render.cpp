@@ -21,6 +21,7 @@
 #include "volren/pass.hpp"
 #include "volren/renderer.hpp"
 #include "volren/scene.hpp"
+#include "volren/shading.hpp"
 #include "volren/stereo.hpp"
 #include "volren/volume.hpp"
 
@@ -236,6 +237,21 @@ PassConfig read_pass(const mxArray* cfg, const std::vector<volren::Volume>& vols
   if (const mxArray* v = mxGetField(cfg, 0, "attenuation")) {
     pass.attenuation = static_cast<float>(scalar(v, "Attenuation"));
   }
+  // Shading (Shading, Headlight, Ambient, Diffuse, Specular, SpecularExponent; docs/shading.md);
+  // the library checks the material (errors name Shading.blinn_phong.<member>).
+  if (const mxArray* s = mxGetField(cfg, 0, "shading")) {
+    pass.shading.model = volren::parse_shading_model(text(s, "Shading"), "Shading");
+  }
+  if (const mxArray* m = mxGetField(cfg, 0, "material")) {
+    const std::vector<double> v =
+        finite_values(m, "Ambient, Diffuse, Specular, SpecularExponent", 4);
+    pass.shading.blinn_phong = {static_cast<float>(v[0]), static_cast<float>(v[1]),
+                                static_cast<float>(v[2]), static_cast<float>(v[3])};
+  }
+  if (const mxArray* h = mxGetField(cfg, 0, "headlight")) {
+    pass.shading.headlight = vec3(finite_values(h, "Headlight", 3));
+  }
+  volren::validate_shading(pass.shading, "Shading");
   {
     const mxArray* units = mxGetField(cfg, 0, "clipUnits");
     pass.clipping = clipping_of(mxGetField(cfg, 0, "clipPlanes"), mxGetField(cfg, 0, "clipBoxes"),

@@ -42,6 +42,9 @@ function run_example(file, data, outdir)
             expected = {'occlusion_sum_vs_composite.png', [image(1), 2 * image(2)]};
         case 'example_colormap'
             expected = {'colormap_magma.png', image; 'colormap_rows.png', image};
+        case 'example_shading'
+            expected = {'shading_table.png', image; 'shading_lambert.png', image; ...
+                        'shading_blinn_phong.png', image; 'shading_none.png', image};
         otherwise
             error('volren:invalidArgument', 'run_example: no expectations for %s', name);
     end
