@@ -61,7 +61,7 @@
 
 %!error <Shading must be one of> r = VolumeRender(); r.Shading = 'phong';
 %!error <Headlight must be a finite> r = VolumeRender(); r.Headlight = [1 2];
-%!error <Ambient must be >= 0> r = VolumeRender(); r.Ambient = -1;
-%!error <Diffuse must be >= 0> r = VolumeRender(); r.Diffuse = -0.5;
-%!error <Specular must be >= 0> r = VolumeRender(); r.Specular = -2;
-%!error <SpecularExponent must be >= 1> r = VolumeRender(); r.SpecularExponent = 0.5;
+%!error <Ambient must be .= 0> r = VolumeRender(); r.Ambient = -1;
+%!error <Diffuse must be .= 0> r = VolumeRender(); r.Diffuse = -0.5;
+%!error <Specular must be .= 0> r = VolumeRender(); r.Specular = -2;
+%!error <SpecularExponent must be .= 1> r = VolumeRender(); r.SpecularExponent = 0.5;
