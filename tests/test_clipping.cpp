@@ -474,21 +474,24 @@ TEST(ClippedModes, MipMinipAndAverageSeeOnlyTheKeptInterval) {
   {
     Pass p = ramp_pass(RenderMode::mip);
     p.clipping.planes.push_back({{0.0f, 0.0f, -1.0f}, -0.25f});  // keeps z <= 0.25
-    const float* px = centre_pixel(render(p, cam, kSize, kSize));
+    const Image img = render(p, cam, kSize, kSize);
+    const float* px = centre_pixel(img);
     EXPECT_NEAR(px[0], v_of_z(0.25), tol);
     EXPECT_EQ(px[3], 1.0f);
   }
   {
     Pass p = ramp_pass(RenderMode::minip);
     p.clipping.planes.push_back({{0.0f, 0.0f, 1.0f}, -0.5f});  // keeps z >= -0.5
-    const float* px = centre_pixel(render(p, cam, kSize, kSize));
+    const Image img = render(p, cam, kSize, kSize);
+    const float* px = centre_pixel(img);
     EXPECT_NEAR(px[0], v_of_z(-0.5), tol);
   }
   {
     Pass p = ramp_pass(RenderMode::average);
     p.clipping.planes.push_back({{0.0f, 0.0f, -1.0f}, -0.25f});
     p.clipping.planes.push_back({{0.0f, 0.0f, 1.0f}, -0.5f});
-    const float* px = centre_pixel(render(p, cam, kSize, kSize));
+    const Image img = render(p, cam, kSize, kSize);
+    const float* px = centre_pixel(img);
     EXPECT_NEAR(px[0], v_of_z(-0.125), tol);
   }
 }
@@ -500,7 +503,8 @@ TEST(ClippedModes, AnIsosurfaceBehindTheClipIsGoneAndOneInsideItIsCappedAtTheCli
     Pass p = ramp_pass(RenderMode::isosurface);
     p.iso_level = 12.0f;
     p.clipping.planes.push_back({{0.0f, 0.0f, -1.0f}, -0.25f});
-    const float* px = centre_pixel(render(p, cam, kSize, kSize));
+    const Image img = render(p, cam, kSize, kSize);
+    const float* px = centre_pixel(img);
     EXPECT_EQ(px[3], 0.0f);
   }
   {
@@ -509,7 +513,8 @@ TEST(ClippedModes, AnIsosurfaceBehindTheClipIsGoneAndOneInsideItIsCappedAtTheCli
     Pass p = ramp_pass(RenderMode::isosurface);
     p.iso_level = 5.0f;
     p.clipping.planes.push_back({{0.0f, 0.0f, 1.0f}, 0.0f});
-    const float* px = centre_pixel(render(p, cam, kSize, kSize));
+    const Image img = render(p, cam, kSize, kSize);
+    const float* px = centre_pixel(img);
     EXPECT_EQ(px[3], 1.0f);
     EXPECT_NEAR(px[0], 5.0, 1e-5);
   }
