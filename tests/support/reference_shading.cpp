@@ -7,23 +7,19 @@
 #include <numbers>
 
 #include "support/reference.hpp"
+#include "support/reference_field.hpp"
 
 namespace volren::test {
 namespace {
 
-struct R3 {
-  double x = 0.0, y = 0.0, z = 0.0;
-};
-R3 operator+(R3 a, R3 b) { return {a.x + b.x, a.y + b.y, a.z + b.z}; }
-R3 operator-(R3 a, R3 b) { return {a.x - b.x, a.y - b.y, a.z - b.z}; }
-R3 operator*(double s, R3 a) { return {s * a.x, s * a.y, s * a.z}; }
-double dot(R3 a, R3 b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
-double norm(R3 a) { return std::sqrt(dot(a, a)); }
+using R3 = ref::D3;
+using ref::dot;
+using ref::norm;
 R3 unit(R3 a) {
   const double n = norm(a);
   return n > 1e-300 ? (1.0 / n) * a : R3{};
 }
-R3 of(Vec3 v) { return {v.x, v.y, v.z}; }
+R3 of(Vec3 v) { return ref::to_d3(v); }
 R3 times(R3 a, R3 b) { return {a.x * b.x, a.y * b.y, a.z * b.z}; }
 
 struct Ref {
